@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.18)
+project(rall VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(RALL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(RALL_BUILD_BENCH "Build the Google Benchmark binary" ON)
+
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(CLI11 REQUIRED)
+find_package(OpenSSL REQUIRED)
+
+# Warnings for the project's own code only; imported targets are SYSTEM includes.
+add_library(rall_warnings INTERFACE)
+target_compile_options(rall_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+# Where the read-only reference data lives; tests and defaults read it from here.
+set(RALL_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Reference data folder")
+get_filename_component(RALL_SHARED_DATA_DIR "${RALL_SHARED_DATA_DIR}" ABSOLUTE)
+
+add_subdirectory(metrics)
+add_subdirectory(core)
+add_subdirectory(datasets)
+add_subdirectory(tools)
+if(RALL_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(RALL_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
