@@ -24,6 +24,12 @@ double yaw_of(const Pose3& pose);            // rotation about z, in (-pi, pi]
 double wrap_angle(double rad);               // to (-pi, pi]
 double rotation_angle(const Eigen::Matrix3d& r);  // geodesic angle, [0, pi]
 
+// inv(inv(A_i) A_j) * inv(B_i) B_j with general 4x4 inverses, as NumPy-based tools compute it.
+// Poses read from text are rounded and not exactly orthonormal; for small angles the trace-based
+// angle amplifies the difference between a transpose and a true inverse, so fidelity needs this.
+Eigen::Matrix4d relative_motion_error(const Pose3& a_i, const Pose3& a_j, const Pose3& b_i,
+                                      const Pose3& b_j);
+
 // Cumulative path length along the translations, starting at 0 (one entry per pose).
 std::vector<double> path_distances(const Trajectory& trajectory);
 

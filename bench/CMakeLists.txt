@@ -1,0 +1,7 @@
+# bench/: Google Benchmark binary build/bin/rall_bench. Measures; never asserts.
+add_executable(rall_bench
+  bench_main.cpp
+  bench_metrics.cpp
+)
+target_link_libraries(rall_bench PRIVATE rall_tools_lib rall_metrics benchmark::benchmark rall_warnings)
+target_compile_definitions(rall_bench PRIVATE RALL_SHARED_DATA_DIR="${RALL_SHARED_DATA_DIR}")

@@ -1,0 +1,6 @@
+# rall_datasets: dataset and release adapters. Depends on core and metrics (for trajectory I/O).
+add_library(rall_datasets STATIC
+  src/release_catalog.cpp
+)
+target_include_directories(rall_datasets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rall_datasets PUBLIC rall_core rall_metrics PRIVATE rall_warnings)

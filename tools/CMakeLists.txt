@@ -1,0 +1,27 @@
+# tools/: the `rall` command line and the library behind it (reports, tables, checks, plots).
+# May depend on core, datasets and metrics; nothing depends on tools.
+add_library(rall_tools_lib STATIC
+  lib/src/example_loop.cpp
+  lib/src/provenance.cpp
+  lib/src/report_check.cpp
+  lib/src/ro_table.cpp
+  lib/src/trajectory_plot.cpp
+)
+target_include_directories(rall_tools_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib/include)
+target_link_libraries(rall_tools_lib
+  PUBLIC rall_metrics rall_datasets rall_core nlohmann_json::nlohmann_json
+  PRIVATE ${OpenCV_LIBS} OpenSSL::Crypto rall_warnings)
+target_compile_definitions(rall_tools_lib PRIVATE RALL_VERSION="${PROJECT_VERSION}"
+                                                  RALL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+add_executable(rall
+  main.cpp
+  commands/check.cpp
+  commands/demo.cpp
+  commands/evaluate.cpp
+  commands/summary.cpp
+  commands/table_ro.cpp
+)
+target_include_directories(rall PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rall PRIVATE rall_tools_lib CLI11::CLI11 rall_warnings)
+target_compile_definitions(rall PRIVATE RALL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,0 +1,35 @@
+#pragma once
+// The `rall` subcommands as plain functions over parsed arguments (CLI11 stays in main.cpp).
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rall::tools {
+
+struct EvaluateArgs {
+  std::string gt, est, format, gt_format, cov, align = "none", rpg_align = "sim3", out;
+  std::vector<int> lengths;
+  bool strict = false;
+};
+int run_evaluate(const EvaluateArgs& args);
+
+struct TableRoArgs {
+  std::string data, out, paper;
+  int threads = 2;
+};
+int run_table_ro(const TableRoArgs& args);
+
+struct CheckArgs {
+  std::string baseline, report;
+  double rel = 1e-6, abs = 1e-9;
+  std::vector<std::string> overrides, ignore;
+};
+int run_check(const CheckArgs& args);
+
+struct DemoArgs {
+  std::string out = "out/demo";
+  unsigned seed = 7;
+};
+int run_demo(const DemoArgs& args);
+
+}  // namespace rall::tools

@@ -1,0 +1,177 @@
+#include "rall/tools/ro_table.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <future>
+#include <map>
+#include <sstream>
+
+#include "rall/datasets/release_catalog.hpp"
+#include "rall/metrics/trajectory_io.hpp"
+
+namespace rall::tools {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct SequenceResult {
+  json row;
+  metrics::AteErrors ate;
+  std::vector<metrics::KittiSegmentError> kitti;
+};
+
+SequenceResult evaluate_sequence(const fs::path& root, const datasets::ReleaseSequence& seq,
+                                 const metrics::EvaluationOptions& eval) {
+  const auto gt = metrics::read_trajectory(root / seq.gt, metrics::TrajectoryFormat::kRall);
+  const auto est = metrics::read_trajectory(root / seq.odom_pose, metrics::TrajectoryFormat::kRall);
+  SequenceResult r;
+  r.row = metrics::evaluate_trajectory(gt, est, std::nullopt, eval);
+  r.row["gt_frames"] = gt.size();
+  r.row["est_frames"] = est.size();
+  r.row["group"] = seq.group;
+  r.ate = metrics::ate_errors(gt, est, eval.ate_align);
+  r.kitti = metrics::kitti_segment_errors(gt, est, eval.kitti_lengths_m, eval.kitti_step_frames);
+  return r;
+}
+
+json pooled_row(const std::vector<const SequenceResult*>& members,
+                const metrics::EvaluationOptions& eval) {
+  metrics::AteErrors ate;
+  std::vector<metrics::KittiSegmentError> kitti;
+  double length = 0.0;
+  for (const SequenceResult* m : members) {
+    ate.trans_m.insert(ate.trans_m.end(), m->ate.trans_m.begin(), m->ate.trans_m.end());
+    ate.rot_deg.insert(ate.rot_deg.end(), m->ate.rot_deg.begin(), m->ate.rot_deg.end());
+    kitti.insert(kitti.end(), m->kitti.begin(), m->kitti.end());
+    length += m->row["length_m"].get<double>();
+  }
+  return {{"frames", ate.trans_m.size()},
+          {"sequences", members.size()},
+          {"length_m", length},
+          {"ate", metrics::to_json(metrics::summarize_ate(ate, eval.ate_align))},
+          {"kitti", metrics::to_json(metrics::summarize_kitti(kitti, eval.kitti_lengths_m))}};
+}
+
+}  // namespace
+
+json build_ro_table(const RoTableOptions& options) {
+  const auto sequences = datasets::release_test_sequences();
+  datasets::check_release_folder(options.release_root, sequences);
+
+  // Sequences are independent: evaluate them on `threads` workers, in a fixed order of results.
+  std::vector<SequenceResult> results(sequences.size());
+  const std::size_t workers = static_cast<std::size_t>(std::max(1, options.threads));
+  for (std::size_t begin = 0; begin < sequences.size(); begin += workers) {
+    std::vector<std::future<SequenceResult>> batch;
+    for (std::size_t i = begin; i < std::min(sequences.size(), begin + workers); ++i) {
+      batch.push_back(std::async(std::launch::async, evaluate_sequence, options.release_root,
+                                 sequences[i], options.evaluation));
+    }
+    for (std::size_t k = 0; k < batch.size(); ++k) results[begin + k] = batch[k].get();
+  }
+
+  json table;
+  table["rows"] = json::object();
+  json inputs = json::array();
+  std::vector<const SequenceResult*> robotcar, mulran, all;
+  for (std::size_t i = 0; i < sequences.size(); ++i) {
+    table["rows"][sequences[i].name] = results[i].row;
+    (sequences[i].group == "RobotCar" ? robotcar : mulran).push_back(&results[i]);
+    all.push_back(&results[i]);
+    inputs.push_back(sequences[i].gt);
+    inputs.push_back(sequences[i].odom_pose);
+  }
+  table["rows"]["RobotCar-all"] = pooled_row(robotcar, options.evaluation);
+  table["rows"]["MulRan-all"] = pooled_row(mulran, options.evaluation);
+  table["rows"]["All"] = pooled_row(all, options.evaluation);
+  table["row_order"] = json::array();
+  for (const auto& s : sequences) {
+    table["row_order"].push_back(s.name);
+    if (s.name == "Oxford-06") table["row_order"].push_back("RobotCar-all");
+  }
+  table["row_order"].push_back("MulRan-all");
+  table["row_order"].push_back("All");
+  table["inputs"] = inputs;
+  table["method"] =
+      "release dead-reckoning (*_odom_pose.txt) vs GT over the common prefix; ATE align " +
+      metrics::alignment_name(options.evaluation.ate_align) +
+      "; pooled rows pool every frame (ATE) and every segment (KITTI)";
+  return table;
+}
+
+namespace {
+
+std::string fixed(double v, int decimals = 2) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
+  return buffer;
+}
+
+std::string number_or_dash(const json& j, const char* key, int decimals = 2) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return "–";
+  return fixed(j[key].get<double>(), decimals);
+}
+
+}  // namespace
+
+std::string render_ro_markdown(const json& table, const json& paper_values,
+                               double flag_threshold) {
+  const bool with_paper = paper_values.is_object() && paper_values.contains("global_trajectory");
+  std::ostringstream md;
+  md << "# Radar odometry alone (\"Our RO\"): regenerated from the release's data\n\n"
+     << "Generated by `rall table ro`; do not edit by hand. ATE uses no alignment (the paper's "
+        "convention). Paper values in parentheses; rows differing from the paper by more than "
+     << fixed(flag_threshold) << " in any ATE cell are flagged.\n\n"
+     << "| Sequence | Frames | RMSE trans (m) | RMSE rot (°) | Median trans (m) | Median rot (°) "
+        "| KITTI trans (%) | KITTI rot (°/100 m) | RPG trans (%) | RPG yaw (°) | Flag |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+  const std::vector<std::pair<const char*, const char*>> ate_keys = {
+      {"trans_rmse_m", "RMSE trans"},
+      {"rot_rmse_deg", "RMSE rot"},
+      {"trans_median_m", "median trans"},
+      {"rot_median_deg", "median rot"}};
+  for (const auto& name_json : table.at("row_order")) {
+    const std::string name = name_json.get<std::string>();
+    const json& row = table.at("rows").at(name);
+    const json& ate = row.at("ate");
+    json paper;
+    if (with_paper) {
+      const json& rows = paper_values["global_trajectory"]["rows"];
+      if (rows.contains(name)) paper = rows[name]["Our RO"];
+    }
+    md << "| " << name << " | " << row.at("frames").get<std::size_t>();
+    std::string flags;
+    for (const auto& [key, label] : ate_keys) {
+      md << " | " << number_or_dash(ate, key);
+      if (paper.is_object() && paper.contains(key) && paper[key].is_number()) {
+        const double p = paper[key].get<double>();
+        md << " (" << fixed(p) << ")";
+        const double ours = ate.at(key).get<double>();
+        if (std::abs(ours - p) > flag_threshold) {
+          flags += (flags.empty() ? "" : ", ") + std::string(label) + " " +
+                   (ours > p ? "+" : "") + fixed(ours - p);
+        }
+      }
+    }
+    const json& kitti = row.at("kitti");
+    md << " | " << number_or_dash(kitti, "trans_pct") << " | "
+       << number_or_dash(kitti, "rot_deg_per_100m");
+    if (row.contains("rpg")) {
+      md << " | " << number_or_dash(row["rpg"], "trans_pct_mean") << " | "
+         << number_or_dash(row["rpg"], "yaw_deg_mean");
+    } else {
+      md << " | – | –";
+    }
+    md << " | " << (flags.empty() ? "" : "differs: " + flags) << " |\n";
+  }
+  md << "\nKITTI: segments of 100–800 m, a start every 10 frames, SE(3). RPG: "
+        "rpg_trajectory_evaluation's defaults (lengths 10–50 % of the path, sim3 scale); not "
+        "pooled, since its lengths depend on each sequence's length. Frames: the common prefix "
+        "of GT and odometry.\n";
+  return md.str();
+}
+
+}  // namespace rall::tools

@@ -1,0 +1,70 @@
+// `rall`: the command line of the radar-localization harness.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "commands/commands.hpp"
+#include "rall/metrics/input_error.hpp"
+#include "rall/tools/provenance.hpp"
+
+int main(int argc, char** argv) {
+  using namespace rall::tools;
+  set_command_line(argc, argv);
+  CLI::App app{"rall: radar localization on lidar maps, evaluation and benchmark harness"};
+  app.require_subcommand(1);
+
+  EvaluateArgs ev;
+  auto* evaluate = app.add_subcommand("evaluate", "Evaluate an estimated trajectory against GT");
+  evaluate->add_option("--gt", ev.gt, "Ground-truth trajectory")->required()->check(CLI::ExistingFile);
+  evaluate->add_option("--est", ev.est, "Estimated trajectory")->required()->check(CLI::ExistingFile);
+  evaluate->add_option("--format", ev.format, "rall | rall-rel | kitti | tum (default: detect)");
+  evaluate->add_option("--gt-format", ev.gt_format, "GT format when it differs from --format");
+  evaluate->add_option("--cov", ev.cov, "Per-frame covariances (9 numbers per line)")
+      ->check(CLI::ExistingFile);
+  evaluate->add_option("--align", ev.align, "ATE alignment: none | first | se2 | se3 | sim3")
+      ->capture_default_str();
+  evaluate->add_option("--rpg-align", ev.rpg_align, "Alignment whose scale RPG uses")
+      ->capture_default_str();
+  evaluate->add_option("--lengths", ev.lengths, "KITTI segment lengths in metres")->delimiter(',');
+  evaluate->add_flag("--strict", ev.strict, "Different lengths of GT and estimate are an error");
+  evaluate->add_option("--out", ev.out, "Write the JSON report here");
+
+  TableRoArgs ro;
+  auto* table = app.add_subcommand("table", "Regenerate one of the paper's tables");
+  table->require_subcommand(1);
+  auto* table_ro = table->add_subcommand("ro", "Release odometry vs GT (the 'Our RO' columns)");
+  table_ro->add_option("--data", ro.data, "The release's data folder (rall-official)")
+      ->required()->check(CLI::ExistingDirectory);
+  table_ro->add_option("--out", ro.out, "Output folder for ro_table.json and ro_table.md")
+      ->required();
+  table_ro->add_option("--paper", ro.paper, "paper_values.json (default: results/ of the source)");
+  table_ro->add_option("--threads", ro.threads, "Worker threads")->capture_default_str();
+
+  CheckArgs ck;
+  auto* check = app.add_subcommand("check", "Compare a report with a committed baseline");
+  check->add_option("--baseline", ck.baseline, "Baseline JSON")->required()->check(CLI::ExistingFile);
+  check->add_option("--report", ck.report, "Fresh JSON report")->required()->check(CLI::ExistingFile);
+  check->add_option("--rel-tol", ck.rel, "Relative tolerance")->capture_default_str();
+  check->add_option("--abs-tol", ck.abs, "Absolute tolerance")->capture_default_str();
+  check->add_option("--tolerance", ck.overrides, "Per-key override PATTERN=REL[,ABS]");
+  check->add_option("--ignore", ck.ignore, "Key pattern to skip (provenance always is)");
+
+  DemoArgs demo;
+  auto* demo_cmd = app.add_subcommand("demo", "The built-in main job (no downloads, no data)");
+  demo_cmd->add_option("--out", demo.out, "Output folder")->capture_default_str();
+  demo_cmd->add_option("--seed", demo.seed, "Random seed")->capture_default_str();
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*evaluate) return run_evaluate(ev);
+    if (*table_ro) return run_table_ro(ro);
+    if (*check) return run_check(ck);
+    if (*demo_cmd) return run_demo(demo);
+  } catch (const rall::metrics::InputError& e) {
+    std::cerr << "rall: bad input: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "rall: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
