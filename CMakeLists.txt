@@ -18,6 +18,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(CLI11 REQUIRED)
 find_package(OpenSSL REQUIRED)
+find_package(Torch REQUIRED)  # here, so its imported targets are visible in every folder
 
 # Warnings for the project's own code only; imported targets are SYSTEM includes.
 add_library(rall_warnings INTERFACE)

@@ -5,9 +5,23 @@ add_library(rall_core STATIC
   src/map_json.cpp
   src/map_image.cpp
   src/map_crop.cpp
+  src/safetensors.cpp
+  src/npy.cpp
 )
 target_include_directories(rall_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(rall_core PUBLIC cxx_std_17)
 target_link_libraries(rall_core
   PUBLIC Eigen3::Eigen ${OpenCV_LIBS} nlohmann_json::nlohmann_json
   PRIVATE rall_warnings)
+
+# rall_core_nn: the LibTorch part of the engine (networks, weights). Its headers include
+# <torch/torch.h>; a precompiled header keeps the 2-core build bearable.
+add_library(rall_core_nn STATIC
+  src/nn/unet.cpp
+  src/nn/embedding.cpp
+  src/nn/weights.cpp
+  src/nn/embed.cpp
+)
+target_include_directories(rall_core_nn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rall_core_nn PUBLIC rall_core ${TORCH_LIBRARIES} PRIVATE rall_warnings)
+target_precompile_headers(rall_core_nn PRIVATE <torch/torch.h>)

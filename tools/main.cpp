@@ -48,6 +48,17 @@ int main(int argc, char** argv) {
   check->add_option("--tolerance", ck.overrides, "Per-key override PATTERN=REL[,ABS]");
   check->add_option("--ignore", ck.ignore, "Key pattern to skip (provenance always is)");
 
+  EmbedArgs em;
+  auto* embed = app.add_subcommand("embed", "Run the embedding networks on a scan and a map image");
+  embed->add_option("--weights", em.weights, "safetensors weights (official names)")
+      ->required()->check(CLI::ExistingFile);
+  embed->add_option("--scan", em.scan, "8-bit radar image, sides divisible by 16")
+      ->required()->check(CLI::ExistingFile);
+  embed->add_option("--map", em.map, "8-bit map image, sides divisible by 16")
+      ->required()->check(CLI::ExistingFile);
+  embed->add_option("--out", em.out, "Output folder for the four .npy files")->required();
+  embed->add_option("--threads", em.threads, "CPU threads")->capture_default_str();
+
   DemoArgs demo;
   auto* demo_cmd = app.add_subcommand("demo", "The built-in main job (no downloads, no data)");
   demo_cmd->add_option("--out", demo.out, "Output folder")->capture_default_str();
@@ -58,6 +69,7 @@ int main(int argc, char** argv) {
     if (*evaluate) return run_evaluate(ev);
     if (*table_ro) return run_table_ro(ro);
     if (*check) return run_check(ck);
+    if (*embed) return run_embed(em);
     if (*demo_cmd) return run_demo(demo);
   } catch (const rall::metrics::InputError& e) {
     std::cerr << "rall: bad input: " << e.what() << "\n";

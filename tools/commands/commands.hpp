@@ -26,6 +26,12 @@ struct CheckArgs {
 };
 int run_check(const CheckArgs& args);
 
+struct EmbedArgs {
+  std::string weights, scan, map, out;
+  int threads = 2;
+};
+int run_embed(const EmbedArgs& args);
+
 struct DemoArgs {
   std::string out = "out/demo";
   unsigned seed = 7;

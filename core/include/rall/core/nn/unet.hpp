@@ -1,0 +1,27 @@
+#pragma once
+// The appendix's U-Net (Tables DNet and U-Net), with submodule names matching the official
+// PyTorch state dict: conv_down_1..5 and conv_up_5..2, each a `net` Sequential of
+// conv(3x3, pad 1) + InstanceNorm + ReLU, twice (indices 0..5). Instance norms are not affine
+// (the official weights hold no norm parameters); eps is PyTorch's default 1e-5.
+#include <torch/torch.h>
+
+namespace rall::core::nn {
+
+struct DoubleConvImpl : torch::nn::Module {
+  DoubleConvImpl(int64_t in, int64_t mid, int64_t out);
+  torch::Tensor forward(const torch::Tensor& x);
+  torch::nn::Sequential net;
+};
+TORCH_MODULE(DoubleConv);
+
+struct UNetImpl : torch::nn::Module {
+  UNetImpl();
+  // (N, 1, H, W) -> (N, 8, H, W); H and W divisible by 16.
+  torch::Tensor forward(const torch::Tensor& x);
+  DoubleConv conv_down_1{nullptr}, conv_down_2{nullptr}, conv_down_3{nullptr},
+      conv_down_4{nullptr}, conv_down_5{nullptr};
+  DoubleConv conv_up_5{nullptr}, conv_up_4{nullptr}, conv_up_3{nullptr}, conv_up_2{nullptr};
+};
+TORCH_MODULE(UNet);
+
+}  // namespace rall::core::nn
