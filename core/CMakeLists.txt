@@ -7,6 +7,7 @@ add_library(rall_core STATIC
   src/map_crop.cpp
   src/safetensors.cpp
   src/npy.cpp
+  src/model_config.cpp
 )
 target_include_directories(rall_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(rall_core PUBLIC cxx_std_17)
@@ -21,6 +22,12 @@ add_library(rall_core_nn STATIC
   src/nn/embedding.cpp
   src/nn/weights.cpp
   src/nn/embed.cpp
+  src/nn/cost_volume_grid.cpp
+  src/nn/cost_volume_reference.cpp
+  src/nn/cost_volume_fast.cpp
+  src/nn/patch_net.cpp
+  src/nn/offset_distribution.cpp
+  src/nn/rall_net.cpp
 )
 target_include_directories(rall_core_nn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rall_core_nn PUBLIC rall_core ${TORCH_LIBRARIES} PRIVATE rall_warnings)

@@ -1,0 +1,75 @@
+// The learned front end on the CPU: U-Net, similarity network and the whole measurement model
+// F_{m,r,l,p} for one frame. Args: image size, candidates, threads. Peak RSS is reported as a
+// counter (process-wide maximum so far: run one benchmark per process for a clean figure).
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+#include <torch/torch.h>
+
+#include "rall/core/nn/rall_net.hpp"
+
+namespace {
+
+using namespace rall::core;
+
+double peak_rss_mb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
+void BM_UNet(benchmark::State& state) {
+  const int64_t size = state.range(0);
+  torch::set_num_threads(static_cast<int>(state.range(1)));
+  torch::NoGradGuard no_grad;
+  nn::UNet unet;
+  unet->eval();
+  const torch::Tensor input = torch::rand({1, 1, size, size});
+  for (auto _ : state) benchmark::DoNotOptimize(unet(input).data_ptr());
+  state.SetItemsProcessed(state.iterations() * size * size);
+  state.counters["peak_rss_mb"] = peak_rss_mb();
+}
+BENCHMARK(BM_UNet)
+    ->ArgsProduct({{128, 256, 512}, {1, 2}})
+    ->ArgNames({"H", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_PatchNet(benchmark::State& state) {
+  const int64_t size = state.range(0), n = state.range(1);
+  torch::set_num_threads(static_cast<int>(state.range(2)));
+  torch::NoGradGuard no_grad;
+  nn::PatchNet net(n, size / 32);
+  net->eval();
+  const torch::Tensor difference = torch::randn({1, n, size, size});
+  for (auto _ : state) benchmark::DoNotOptimize(net(difference).data_ptr());
+  state.SetItemsProcessed(state.iterations() * n * size * size);
+  state.counters["peak_rss_mb"] = peak_rss_mb();
+}
+BENCHMARK(BM_PatchNet)
+    ->ArgsProduct({{256, 512}, {27, 125, 343}, {2}})
+    ->ArgNames({"H", "n", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void measurement_model(benchmark::State& state, const std::string& preset) {
+  ModelConfig config = preset_config(preset);
+  torch::set_num_threads(static_cast<int>(state.range(0)));
+  torch::NoGradGuard no_grad;
+  nn::RallNet net(config);
+  net->eval();
+  const int64_t s = config.image_px;
+  const torch::Tensor scan = torch::rand({1, 1, s, s});
+  const torch::Tensor map = (torch::rand({1, 1, s, s}) > 0.9).to(torch::kFloat32);
+  for (auto _ : state) benchmark::DoNotOptimize(net->forward(scan, map).mean.data_ptr());
+  state.SetItemsProcessed(state.iterations());  // frames
+  state.counters["peak_rss_mb"] = peak_rss_mb();
+}
+
+void BM_MeasurementModel_quick(benchmark::State& state) { measurement_model(state, "quick"); }
+void BM_MeasurementModel_paper(benchmark::State& state) { measurement_model(state, "paper"); }
+BENCHMARK(BM_MeasurementModel_quick)->Name("BM_MeasurementModel/quick")->Arg(1)->Arg(2)
+    ->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MeasurementModel_paper)->Name("BM_MeasurementModel/paper")->Arg(1)->Arg(2)
+    ->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+
+}  // namespace

@@ -1,0 +1,33 @@
+#pragma once
+// Similarity networks over the difference tensor (N, n, H, W) -> difference vector (N, n).
+//  PatchNet (appendix, Patch-Net): {conv(n, n, 4, 2, 1) + BN + ReLU} x 3, conv(n, n, 4, 1, 0) +
+//   BN + ReLU on each 32 x 32 patch of a k x k division, averaged over the patches. While
+//   training, batch norm uses the statistics of one sample's k^2 patches (samples are run one by
+//   one); at inference, the running statistics.
+//  WholeImageNet (appendix, the ablation without patches): log2(H) - 2 layers of conv(n, n, 4,
+//   2, 1) + BN + ReLU, then conv(n, n, 4, 1, 0) + ReLU, so it works at 256 and 512 px.
+// Parameter names: `net.<index>.*` (the model stores them under "patch_net.").
+#include <torch/torch.h>
+
+namespace rall::core::nn {
+
+struct PatchNetImpl : torch::nn::Module {
+  PatchNetImpl(int64_t candidates, int64_t patch_grid);
+  torch::Tensor forward(const torch::Tensor& difference);
+  torch::Tensor patches_of(const torch::Tensor& sample_difference) const;  // (k^2, n, 32, 32)
+
+  int64_t candidates, patch_grid;
+  torch::nn::Sequential net{nullptr};
+};
+TORCH_MODULE(PatchNet);
+
+struct WholeImageNetImpl : torch::nn::Module {
+  WholeImageNetImpl(int64_t candidates, int64_t image_px);
+  torch::Tensor forward(const torch::Tensor& difference);
+
+  int64_t candidates;
+  torch::nn::Sequential net{nullptr};
+};
+TORCH_MODULE(WholeImageNet);
+
+}  // namespace rall::core::nn

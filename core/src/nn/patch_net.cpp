@@ -1,0 +1,89 @@
+#include "rall/core/nn/patch_net.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace rall::core::nn {
+
+namespace {
+
+using namespace torch::nn;
+
+void add_down_layer(Sequential& seq, int64_t n, bool batch_norm) {
+  seq->push_back(Conv2d(Conv2dOptions(n, n, 4).stride(2).padding(1)));
+  if (batch_norm) seq->push_back(BatchNorm2d(BatchNorm2dOptions(n)));
+  seq->push_back(ReLU());
+}
+
+void check_difference(const torch::Tensor& d, int64_t candidates, int64_t size_multiple) {
+  if (d.dim() != 4 || d.size(1) != candidates || d.size(2) % size_multiple != 0 ||
+      d.size(3) % size_multiple != 0) {
+    throw std::invalid_argument("difference tensor must be (N, " + std::to_string(candidates) +
+                                ", H, W) with H, W multiples of " + std::to_string(size_multiple) +
+                                ", got " + std::string(c10::str(d.sizes())));
+  }
+}
+
+}  // namespace
+
+PatchNetImpl::PatchNetImpl(int64_t candidates_, int64_t patch_grid_)
+    : candidates(candidates_), patch_grid(patch_grid_) {
+  Sequential seq;
+  for (int i = 0; i < 3; ++i) add_down_layer(seq, candidates, true);
+  seq->push_back(Conv2d(Conv2dOptions(candidates, candidates, 4)));
+  seq->push_back(BatchNorm2d(BatchNorm2dOptions(candidates)));
+  seq->push_back(ReLU());
+  net = register_module("net", seq);
+}
+
+torch::Tensor PatchNetImpl::patches_of(const torch::Tensor& d) const {
+  const int64_t k = patch_grid, n = d.size(0), p = d.size(1) / k;
+  return d.reshape({n, k, p, k, p}).permute({1, 3, 0, 2, 4}).reshape({k * k, n, p, p});
+}
+
+torch::Tensor PatchNetImpl::forward(const torch::Tensor& difference) {
+  check_difference(difference, candidates, patch_grid);
+  const int64_t p = difference.size(2) / patch_grid;
+  if (p != 32 || difference.size(3) / patch_grid != 32) {
+    throw std::invalid_argument("patch network needs 32 x 32 patches; the " +
+                                std::to_string(patch_grid) + " x " + std::to_string(patch_grid) +
+                                " division of " + std::string(c10::str(difference.sizes())) +
+                                " gives " + std::to_string(p));
+  }
+  std::vector<torch::Tensor> scores;
+  scores.reserve(static_cast<std::size_t>(difference.size(0)));
+  if (is_training()) {
+    for (int64_t b = 0; b < difference.size(0); ++b) {
+      const torch::Tensor out = net->forward(patches_of(difference[b]));  // (k^2, n, 1, 1)
+      scores.push_back(out.mean(0).flatten());
+    }
+    return torch::stack(scores);
+  }
+  const int64_t batch = difference.size(0), k2 = patch_grid * patch_grid;
+  std::vector<torch::Tensor> all;
+  for (int64_t b = 0; b < batch; ++b) all.push_back(patches_of(difference[b]));
+  const torch::Tensor out = net->forward(torch::cat(all));  // (batch k^2, n, 1, 1)
+  return out.reshape({batch, k2, candidates}).mean(1);
+}
+
+WholeImageNetImpl::WholeImageNetImpl(int64_t candidates_, int64_t image_px)
+    : candidates(candidates_) {
+  const int layers = static_cast<int>(std::lround(std::log2(static_cast<double>(image_px)))) - 2;
+  if (layers < 1 || (int64_t{4} << layers) != image_px) {
+    throw std::invalid_argument("whole-image network needs a power-of-two size >= 8, got " +
+                                std::to_string(image_px));
+  }
+  Sequential seq;
+  for (int i = 0; i < layers; ++i) add_down_layer(seq, candidates, true);
+  seq->push_back(Conv2d(Conv2dOptions(candidates, candidates, 4)));
+  seq->push_back(ReLU());
+  net = register_module("net", seq);
+}
+
+torch::Tensor WholeImageNetImpl::forward(const torch::Tensor& difference) {
+  check_difference(difference, candidates, 1);
+  return net->forward(difference).flatten(1);  // (N, n)
+}
+
+}  // namespace rall::core::nn

@@ -1,0 +1,171 @@
+// The measurement model end to end: weights refused by name, model files round trip, gradients
+// reach every convolution, and one optimiser step on L1 + L2 lowers the loss.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <filesystem>
+
+#include "rall/core/nn/rall_net.hpp"
+#include "rall/core/nn/weights.hpp"
+#include "shared_data.hpp"
+
+using namespace rall::core;
+using namespace rall::core::nn;
+
+namespace {
+
+// A small valid configuration: 128 px, four 32 px patches per side, 3^3 candidates.
+ModelConfig tiny_config() {
+  ModelConfig c = preset_config("ablation-3");
+  c.image_px = 128;
+  c.patch_grid = 4;
+  c.res_m_per_px = 1.0;
+  c.threads = 1;
+  return c;
+}
+
+// Structured inputs: a few bright blocks, the map a shifted copy of the scan.
+std::pair<torch::Tensor, torch::Tensor> fixed_batch(int64_t n, int64_t size) {
+  torch::manual_seed(3);
+  torch::Tensor scan = torch::zeros({n, 1, size, size});
+  for (int64_t b = 0; b < n; ++b)
+    for (int k = 0; k < 6; ++k) {
+      const int64_t r = torch::randint(4, size - 12, {1}).item<int64_t>();
+      const int64_t c = torch::randint(4, size - 12, {1}).item<int64_t>();
+      scan.index_put_({b, 0, torch::indexing::Slice(r, r + 6), torch::indexing::Slice(c, c + 3)}, 1.0);
+    }
+  scan += 0.05 * torch::rand({n, 1, size, size});
+  const torch::Tensor map = torch::roll(scan, {1, -1}, {2, 3}).clamp(0, 1);
+  return {scan.clamp(0, 1), map};
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Conv biases followed by a normalisation that removes a per-channel constant: both convs of
+// every D-Net (net.0, net.3) and the feature heads' conv (net.0) are followed by InstanceNorm;
+// the patch network's convs (net.0, .3, .6, .9) by BatchNorm. Names as in named_parameters().
+bool is_cancelled_bias(const std::string& name) {
+  auto ends_with = [&](const std::string& suffix) {
+    return name.size() >= suffix.size() &&
+           name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  if (name.rfind("patch_net.", 0) == 0) {
+    return ends_with("net.0.bias") || ends_with("net.3.bias") || ends_with("net.6.bias") ||
+           ends_with("net.9.bias");
+  }
+  if (name.find("mask_net") != std::string::npos) return false;
+  return ends_with("net.0.bias") || ends_with("net.3.bias");
+}
+
+}  // namespace
+
+TEST(RallNet, OfficialWeightsWithoutThePatchNetworkAreRefusedByName) {
+  RALL_REQUIRE_SHARED_DATA(root, "rall-official");
+  const auto path = root / "weights" / "siamese_2020-08-19.safetensors";
+  const std::string message = error_of([&] { load_model(path, preset_config("quick")); });
+  EXPECT_NE(message.find("missing tensor patch_net.net.0.weight"), std::string::npos) << message;
+  EXPECT_NE(message.find(path.string()), std::string::npos) << message;
+  // The embedding networks alone load fine.
+  RallNet net(preset_config("quick"));
+  EXPECT_NO_THROW(load_embedding_weights(net, path));
+}
+
+TEST(RallNet, MisShapedMissingAndExtraTensorsAreNamed) {
+  RallNet net(tiny_config());
+  SafetensorsFile file;
+  store_module_state(*net->embedding, file, "");
+  file.tensors["lidar_nn.conv_down_1.net.0.weight"].shape = {8, 1, 9};  // same byte count
+  file.tensors.erase("radar_nn.conv_up_2.net.3.bias");
+  file.tensors["radar_nn.extra"] = file.tensors["feat_net_radar.net.0.bias"];
+  const std::string message = error_of([&] { load_module_state(*net->embedding, file, "w.st"); });
+  EXPECT_NE(message.find("lidar_nn.conv_down_1.net.0.weight has shape [8, 1, 9] in the file, "
+                         "the model expects [8, 1, 3, 3]"),
+            std::string::npos)
+      << message;
+  EXPECT_NE(message.find("missing tensor radar_nn.conv_up_2.net.3.bias"), std::string::npos);
+  EXPECT_NE(message.find("unexpected tensor radar_nn.extra"), std::string::npos);
+}
+
+TEST(RallNet, ModelFilesRoundTripWithConfigAndBatchNormBuffers) {
+  const ModelConfig config = tiny_config();
+  RallNet net(config);
+  const auto [scan, map] = fixed_batch(1, config.image_px);
+  net->train();
+  net->forward(scan, map);  // moves the batch-norm running statistics off their defaults
+  net->eval();
+  const OffsetDistribution before = net->forward(scan, map);
+  const auto path = std::filesystem::temp_directory_path() / "rall_test_model.safetensors";
+  save_model(path, net);
+  RallNet loaded = load_model(path);
+  EXPECT_EQ(to_json(loaded->config), to_json(config));
+  loaded->eval();
+  const OffsetDistribution after = loaded->forward(scan, map);
+  EXPECT_TRUE(torch::allclose(before.log_volume, after.log_volume, 1e-5, 1e-6));
+}
+
+TEST(RallNet, DistributionIsNormalisedWithMeanAndVarianceOnTheGrid) {
+  const ModelConfig config = tiny_config();
+  RallNet net(config);
+  net->eval();
+  const auto [scan, map] = fixed_batch(2, config.image_px);
+  const OffsetDistribution d = net->forward(scan, map);
+  EXPECT_TRUE(torch::allclose(d.log_volume.exp().sum({1, 2, 3}), torch::ones({2}), 1e-5));
+  EXPECT_TRUE(torch::allclose(d.p_x.sum(1), torch::ones({2}), 1e-5));
+  EXPECT_LE(d.mean.abs().select(1, 0).max().item<double>(), config.offset_range_m + 1e-6);
+  EXPECT_GE(d.variance.min().item<double>(), 0.0);
+}
+
+TEST(RallNet, OneStepOnL1L2ReachesEveryConvolutionAndLowersTheLoss) {
+  const ModelConfig config = tiny_config();
+  torch::manual_seed(11);
+  RallNet net(config);
+  net->train();
+  const auto [scan, map] = fixed_batch(2, config.image_px);
+  const torch::Tensor truth = torch::tensor({{1.0, -1.0, 0.0}, {-1.0, 1.0, 2.0 * M_PI / 180}},
+                                            torch::kFloat32);
+  auto loss_of = [&] {
+    return offset_losses(net->forward(scan, map), truth, net->grid, config).total;
+  };
+  const torch::Tensor loss = loss_of();
+  loss.backward();
+
+  std::vector<std::string> cancelled;
+  const auto params = net->named_parameters(true);
+  for (const auto& item : params) {
+    const std::string& name = item.key();
+    ASSERT_TRUE(item.value().grad().defined()) << name << " got no gradient";
+    const double g = item.value().grad().abs().mean().item<double>();
+    if (is_cancelled_bias(name)) {
+      // Zero up to rounding: far below its own conv weight's gradient.
+      const std::string weight = name.substr(0, name.size() - 4) + "weight";
+      const double gw = params[weight].grad().abs().mean().item<double>();
+      EXPECT_LT(g, 1e-3 * gw) << name << " should be cancelled by the following normalisation";
+      cancelled.push_back(name);
+    } else {
+      EXPECT_GT(g, 0.0) << name << " has a zero gradient";
+    }
+  }
+  // Every D-Net and head conv bias of the three U-Nets (18 x 3), the 2 feature heads and the 4
+  // patch-network convs are followed by InstanceNorm / BatchNorm.
+  EXPECT_EQ(cancelled.size(), 18u * 3u + 2u + 4u);
+
+  // One plain SGD step sized to lower the loss by about 1 % to first order. The loss is steeply
+  // curved (the mask multiplies the scan, instance norms divide by small deviations; gradients
+  // checked against finite differences), so a fixed learning rate is either too timid or
+  // overshoots; the step is set from the gradient norm instead.
+  double squared_norm = 0.0;
+  for (const auto& p : net->parameters()) squared_norm += p.grad().pow(2).sum().item<double>();
+  const double before = loss.item<double>();
+  torch::optim::SGD optimiser(net->parameters(),
+                              torch::optim::SGDOptions(0.01 * before / squared_norm));
+  optimiser.step();
+  const double after = loss_of().item<double>();
+  EXPECT_LT(after, before) << "one SGD step did not lower L1 + L2 on the fixed batch";
+}
