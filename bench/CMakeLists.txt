@@ -3,6 +3,9 @@ add_executable(rall_bench
   bench_main.cpp
   bench_metrics.cpp
   bench_cost_volume.cpp
+  bench_model.cpp
+  bench_datasets.cpp
 )
 target_link_libraries(rall_bench PRIVATE rall_tools_lib rall_metrics rall_core_nn benchmark::benchmark rall_warnings)
 target_compile_definitions(rall_bench PRIVATE RALL_SHARED_DATA_DIR="${RALL_SHARED_DATA_DIR}")
+target_precompile_headers(rall_bench PRIVATE <torch/torch.h>)

@@ -1,10 +1,20 @@
 // The cost volume's difference tensor D = E_r - warp(E_l), forward only, N = 1, nearest
 // sampling (the release's). Args: H (= W), n candidates (3³, 5³, 7³ over ±6 m / ±6°), threads.
-// The image always spans 128 m as in the release's 512 px at 0.25 m/px: res = 128 m / H.
-// Bytes = the D tensor written. The reference's sampling grid is cached, as in a tracking loop.
+// The image always spans 128 m like the release's 512 px at 0.25 m/px: res = 128 m / H, so
+// the 2 m (and 3 m, 4 m) grid steps are whole pixels at every size. Bytes = D written. The
+// reference's sampling grid is cached, as in a tracking loop.
+//
+// Freed blocks stay in the heap (M_MMAP_MAX = 0) while these run: glibc otherwise unmaps
+// every block over 32 MB on free, and on this VM the next call's first touch of D costs
+// ~5 ms per MB in page faults, about 100x the writes themselves, in both paths. Set
+// RALL_BENCH_DEFAULT_MALLOC=1 to measure with the default allocator.
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <vector>
 
 #include "rall/core/nn/cost_volume.hpp"
 
@@ -13,7 +23,19 @@ namespace {
 using rall::core::Sampling;
 namespace cvol = rall::core::nn;
 
+void keep_freed_memory() {
+  static const bool done = [] {
+    if (std::getenv("RALL_BENCH_DEFAULT_MALLOC") == nullptr) {
+      mallopt(M_MMAP_MAX, 0);
+      mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    }
+    return true;
+  }();
+  (void)done;
+}
+
 void run_difference(benchmark::State& state, bool fast) {
+  keep_freed_memory();
   const int64_t size = state.range(0);
   const int steps = static_cast<int>(std::lround(std::cbrt(static_cast<double>(state.range(1)))));
   torch::set_num_threads(static_cast<int>(state.range(2)));
@@ -32,8 +54,12 @@ void run_difference(benchmark::State& state, bool fast) {
                           static_cast<int64_t>(sizeof(float)));
 }
 
-void BM_CostVolume_Reference(benchmark::State& state) { run_difference(state, false); }
-void BM_CostVolume_Fast(benchmark::State& state) { run_difference(state, true); }
+void BM_CostVolume_Reference(benchmark::State& state) {
+  run_difference(state, false);
+}
+void BM_CostVolume_Fast(benchmark::State& state) {
+  run_difference(state, true);
+}
 
 void cost_volume_args(benchmark::internal::Benchmark* b) {
   for (int64_t threads : {2, 1}) {
@@ -41,7 +67,12 @@ void cost_volume_args(benchmark::internal::Benchmark* b) {
       for (int64_t n : {27, 125, 343}) b->Args({size, n, threads});
     }
   }
-  b->Unit(benchmark::kMillisecond)->UseRealTime();
+  // With --benchmark_repetitions, the minimum is the figure least disturbed by other load.
+  b->Unit(benchmark::kMillisecond)
+      ->UseRealTime()
+      ->ComputeStatistics("min", [](const std::vector<double>& v) {
+        return *std::min_element(v.begin(), v.end());
+      });
 }
 BENCHMARK(BM_CostVolume_Reference)->Apply(cost_volume_args);
 BENCHMARK(BM_CostVolume_Fast)->Apply(cost_volume_args);

@@ -32,3 +32,15 @@ add_library(rall_core_nn STATIC
 target_include_directories(rall_core_nn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rall_core_nn PUBLIC rall_core ${TORCH_LIBRARIES} PRIVATE rall_warnings)
 target_precompile_headers(rall_core_nn PRIVATE <torch/torch.h>)
+# at::parallel_for is an inline OpenMP region: code calling it must be compiled with OpenMP,
+# or it silently runs on one thread. Only the cost volume's kernels need it (and skip the
+# precompiled header, which is built without it). With GCC they also let the vectoriser use
+# AVX2 gathers in their multiversioned loops (generic tuning never emits them).
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+set(RALL_COST_VOLUME_FLAGS ${OpenMP_CXX_FLAGS})
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND RALL_COST_VOLUME_FLAGS -mtune-ctrl=use_gather)
+endif()
+set_source_files_properties(src/nn/cost_volume_fast.cpp PROPERTIES
+  COMPILE_OPTIONS "${RALL_COST_VOLUME_FLAGS}" SKIP_PRECOMPILE_HEADERS ON)
+target_link_libraries(rall_core_nn PRIVATE ${OpenMP_CXX_LIBRARIES})

@@ -1,6 +1,14 @@
 # rall_datasets: dataset and release adapters. Depends on core and metrics (for trajectory I/O).
 add_library(rall_datasets STATIC
   src/release_catalog.cpp
+  src/radar_scan.cpp
+  src/png_file.cpp
+  src/robotcar_radar.cpp
+  src/robotcar_odometry.cpp
+  src/mulran_radar.cpp
+  src/mulran_global_pose.cpp
+  src/polar_to_cartesian.cpp
+  src/radar_file.cpp
 )
 target_include_directories(rall_datasets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rall_datasets PUBLIC rall_core rall_metrics PRIVATE rall_warnings)

@@ -20,9 +20,10 @@ add_executable(rall
   commands/demo.cpp
   commands/embed.cpp
   commands/evaluate.cpp
+  commands/radar_to_cart.cpp
   commands/summary.cpp
   commands/table_ro.cpp
 )
 target_include_directories(rall PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rall PRIVATE rall_tools_lib rall_core_nn CLI11::CLI11 rall_warnings)
+target_link_libraries(rall PRIVATE rall_tools_lib rall_datasets rall_core_nn CLI11::CLI11 rall_warnings)
 target_compile_definitions(rall PRIVATE RALL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -64,6 +64,27 @@ int main(int argc, char** argv) {
   demo_cmd->add_option("--out", demo.out, "Output folder")->capture_default_str();
   demo_cmd->add_option("--seed", demo.seed, "Random seed")->capture_default_str();
 
+  RadarToCartArgs rc;
+  auto* radar_to_cart =
+      app.add_subcommand("radar-to-cart", "Convert a polar radar scan to a cartesian 8-bit PNG");
+  radar_to_cart->add_option("--input", rc.input, "RobotCar PNG, MulRan polar PNG or MulRan ray CSV")
+      ->required()->check(CLI::ExistingFile);
+  radar_to_cart->add_option("--size", rc.size, "Output width and height in pixels")
+      ->capture_default_str()->check(CLI::Range(1, 16384));
+  radar_to_cart->add_option("--res", rc.res, "Output resolution in metres per pixel")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  radar_to_cart->add_option("--out", rc.out, "Output PNG (written atomically)")->required();
+  radar_to_cart->add_option("--format", rc.format,
+                            "robotcar | mulran-polar | mulran-ray (default: detect)")
+      ->check(CLI::IsMember({"robotcar", "mulran-polar", "mulran-ray"}));
+  radar_to_cart->add_option("--sampling", rc.sampling, "bilinear | nearest")
+      ->capture_default_str()->check(CLI::IsMember({"bilinear", "nearest"}));
+  radar_to_cart->add_option("--range-res", rc.range_res,
+                            "Metres per range bin (default: 0.0432 RobotCar, 0.05952 MulRan)")
+      ->check(CLI::PositiveNumber);
+  radar_to_cart->add_option("--gain", rc.gain, "Multiply intensities (saturating), for viewing")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*evaluate) return run_evaluate(ev);
@@ -71,6 +92,7 @@ int main(int argc, char** argv) {
     if (*check) return run_check(ck);
     if (*embed) return run_embed(em);
     if (*demo_cmd) return run_demo(demo);
+    if (*radar_to_cart) return run_radar_to_cart(rc);
   } catch (const rall::metrics::InputError& e) {
     std::cerr << "rall: bad input: " << e.what() << "\n";
     return 2;

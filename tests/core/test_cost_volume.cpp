@@ -6,6 +6,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -29,7 +30,9 @@ torch::Tensor random_embedding(int64_t n, int64_t h, int64_t w, uint64_t seed,
   return torch::rand({n, 1, h, w}, torch::TensorOptions().dtype(dtype));
 }
 
-OffsetGrid single(double dx, double dy, double dtheta) { return {{dx}, {dy}, {dtheta}}; }
+OffsetGrid single(double dx, double dy, double dtheta) {
+  return {{dx}, {dy}, {dtheta}};
+}
 
 // The warped map embedding of the only candidate: E_r - D with E_r = 0.
 torch::Tensor warp_only(const torch::Tensor& map, const OffsetGrid& grid, double res,
@@ -37,7 +40,9 @@ torch::Tensor warp_only(const torch::Tensor& map, const OffsetGrid& grid, double
   return -difference(torch::zeros_like(map), map, grid, res, sampling, fast);
 }
 
-const char* name(Sampling s) { return s == Sampling::kNearest ? "nearest" : "bilinear"; }
+const char* name(Sampling s) {
+  return s == Sampling::kNearest ? "nearest" : "bilinear";
+}
 
 // ---------------------------------------------------------------------------- the grid
 
@@ -69,8 +74,11 @@ std::vector<Case> comparison_cases() {
       {64, 64, 0.25, make_offset_grid(2.0, 2 * kDeg, 3)},
       {64, 64, 0.5, make_offset_grid(4.0, 4 * kDeg, 5)},
       {128, 128, 0.25, make_offset_grid(4.0, 4 * kDeg, 5)},
-      {48, 80, 0.5, make_offset_grid(3.3, 5 * kDeg, 3)},  // non-square, sub-pixel shifts
-      {64, 64, 0.25, make_offset_grid(2.0, 30 * kDeg, 5)},  // large rotations: bounds
+      {48, 80, 0.5, make_offset_grid(3.3, 5 * kDeg, 3)},  // non-square, sub-pixel
+      // Large rotations exercise the bounds; whole-pixel translations take the shared
+      // canvas, sub-pixel ones (±8.4 px) the per-candidate kernels.
+      {64, 64, 0.25, make_offset_grid(2.0, 30 * kDeg, 5)},
+      {64, 64, 0.25, make_offset_grid(2.1, 30 * kDeg, 5)},
   };
 }
 
@@ -78,19 +86,20 @@ std::vector<Case> comparison_cases() {
 // the two paths round their float coordinates differently (grid_sample's error alone is
 // ~1e-5 px at W = 128). So a float comparison of nearest results tolerates a few pixels,
 // each of which must lie within 1e-3 px of an edge; the double comparison below is exact.
-int64_t mismatches_off_edges(const torch::Tensor& fast, const torch::Tensor& ref,
-                             const Case& c, int64_t* total_mismatches) {
+int64_t mismatches_off_edges(const torch::Tensor& fast, const torch::Tensor& ref, const Case& c,
+                             int64_t* total_mismatches) {
   const torch::Tensor bad = ((fast - ref).abs() > 1e-5).nonzero();
   *total_mismatches = bad.size(0);
   int64_t off_edge = 0;
   auto idx = bad.accessor<int64_t, 2>();
   for (int64_t i = 0; i < bad.size(0); ++i) {
     const auto t = candidate_theta(c.grid, idx[i][1], c.height, c.width, c.res);
-    const double xo = (2.0 * idx[i][3] + 1) / c.width - 1, yo = (2.0 * idx[i][2] + 1) / c.height - 1;
+    const double xo = (2.0 * idx[i][3] + 1) / c.width - 1,
+                 yo = (2.0 * idx[i][2] + 1) / c.height - 1;
     const double col = (t[0] * xo + t[1] * yo + t[2] + 1) * c.width / 2;
     const double row = (t[3] * xo + t[4] * yo + t[5] + 1) * c.height / 2;
-    const bool near_edge = std::abs(col - std::round(col)) < 1e-3 ||
-                           std::abs(row - std::round(row)) < 1e-3;
+    const bool near_edge =
+        std::abs(col - std::round(col)) < 1e-3 || std::abs(row - std::round(row)) < 1e-3;
     if (!near_edge) ++off_edge;
   }
   return off_edge;
@@ -182,12 +191,37 @@ TEST(CostVolume, FastFloatGradientsMatchReferenceNearest) {
   EXPECT_LE(max_abs_diff(g[1], g[0]), 1e-4);
 }
 
+TEST(CostVolume, FastGradientsDoNotDependOnThreads) {
+  const int threads = torch::get_num_threads();
+  for (const OffsetGrid& grid : {make_offset_grid(2.0, 3 * kDeg, 3),     // shared canvas
+                                 make_offset_grid(2.1, 3 * kDeg, 3)}) {  // per candidate
+    for (Sampling s : {Sampling::kNearest, Sampling::kBilinear}) {
+      torch::Tensor g[2];
+      for (int t : {1, 2}) {
+        torch::set_num_threads(t);
+        const torch::Tensor map = random_embedding(2, 48, 48, 14).requires_grad_(true);
+        torch::manual_seed(15);
+        const torch::Tensor up = torch::randn({2, grid.size(), 48, 48});
+        (difference_fast(torch::zeros_like(map), map, grid, 0.25, s) * up).sum().backward();
+        g[t - 1] = map.grad();
+      }
+      EXPECT_TRUE(torch::equal(g[0], g[1])) << name(s);
+    }
+  }
+  torch::set_num_threads(threads);
+}
+
 // Central differences of L = sum(upstream * D) against the fast path's backward.
+// Sub-pixel translations take the per-candidate kernels, whole pixels the shared canvas.
 TEST(CostVolume, FastGradientsMatchFiniteDifferences) {
-  const OffsetGrid grid{{-0.7, 0.45}, {0.3, -1.1}, {-10 * kDeg, 0.0, 13 * kDeg}};
+  const OffsetGrid sub_pixel{{-0.7, 0.45}, {0.3, -1.1}, {-10 * kDeg, 0.0, 13 * kDeg}};
+  const OffsetGrid whole_pixels{{-0.5, 0.5}, {0.0, 1.0}, {-10 * kDeg, 0.0, 13 * kDeg}};
   const double res = 0.5;
-  for (Sampling s : {Sampling::kBilinear, Sampling::kNearest}) {
-    SCOPED_TRACE(name(s));
+  for (const auto& [s, grid] : {std::pair{Sampling::kBilinear, sub_pixel},
+                                {Sampling::kNearest, sub_pixel},
+                                {Sampling::kBilinear, whole_pixels},
+                                {Sampling::kNearest, whole_pixels}}) {
+    SCOPED_TRACE(std::string(name(s)) + (grid.dx_m[0] == -0.5 ? " whole" : " sub-pixel"));
     torch::Tensor inputs[2] = {random_embedding(1, 16, 16, 11, torch::kFloat64),
                                random_embedding(1, 16, 16, 12, torch::kFloat64)};
     torch::manual_seed(13);
@@ -226,9 +260,7 @@ class CostVolumeSemantics : public ::testing::TestWithParam<std::tuple<bool, Sam
   Sampling sampling() const { return std::get<1>(GetParam()); }
   // Nearest and the fast path are exact here; grid_sample's bilinear is off by float
   // rounding of its coordinates.
-  double tolerance() const {
-    return !fast() && sampling() == Sampling::kBilinear ? 1e-5 : 0.0;
-  }
+  double tolerance() const { return !fast() && sampling() == Sampling::kBilinear ? 1e-5 : 0.0; }
   static constexpr int64_t kSize = 32;
   static constexpr double kRes = 0.5;
 };
@@ -279,8 +311,7 @@ TEST_P(CostVolumeSemantics, TranslationIsInTheRotatedFrame) {
   // warped(r, c) = E_l(H - 1 - c, r - k). (x̄ ⊕ d would give E_l(H - 1 - c - k, r).)
   const torch::Tensor map = random_embedding(1, kSize, kSize, 25);
   const int k = 4;
-  const torch::Tensor w =
-      warp_only(map, single(k * kRes, 0, kPi / 2), kRes, sampling(), fast());
+  const torch::Tensor w = warp_only(map, single(k * kRes, 0, kPi / 2), kRes, sampling(), fast());
   const torch::Tensor turned = torch::rot90(map, -1, {2, 3});  // turned(r, c) = E_l(H-1-c, r)
   using torch::indexing::None;
   using torch::indexing::Slice;
@@ -309,8 +340,8 @@ TEST(CostVolume, WarpEqualsTheCropAtTheCandidatePose) {
   rng.fill(map, cv::RNG::UNIFORM, 1.0, 255.0);  // no zeros: 0 means "outside the window"
   const Pose2 xbar{2.0, -1.5, 0.0};
   const int size = 64;
-  cv::Mat el = crop_map(map, info, xbar, size, size, 0.25, Sampling::kNearest,
-                              CropType::kFloat32).image;
+  cv::Mat el =
+      crop_map(map, info, xbar, size, size, 0.25, Sampling::kNearest, CropType::kFloat32).image;
   const torch::Tensor map_feat =
       torch::from_blob(el.ptr<float>(), {1, 1, size, size}, torch::kFloat32).clone();
   const OffsetGrid grid{{-1.3, 0.7}, {0.45, -2.2}, {-0.3, 0.5}};
@@ -319,7 +350,8 @@ TEST(CostVolume, WarpEqualsTheCropAtTheCandidatePose) {
     for (int64_t m = 0; m < grid.size(); ++m) {
       const Pose2 d{grid.dx_m[m / 4], grid.dy_m[(m / 2) % 2], grid.dtheta_rad[m % 2]};
       const cv::Mat want = crop_map(map, info, boxplus(xbar, d), size, size, 0.25,
-                                    Sampling::kNearest, CropType::kFloat32).image;
+                                    Sampling::kNearest, CropType::kFloat32)
+                               .image;
       auto w = warped.accessor<float, 4>();
       int inside = 0, wrong = 0;
       for (int r = 0; r < size; ++r) {

@@ -38,4 +38,13 @@ struct DemoArgs {
 };
 int run_demo(const DemoArgs& args);
 
+struct RadarToCartArgs {
+  std::string input, out, format, sampling = "bilinear";
+  int size = 512;
+  double res = 0.25;
+  double range_res = 0.0;  // 0: the sensor's default
+  double gain = 1.0;       // output = saturate(intensity * gain), for viewing
+};
+int run_radar_to_cart(const RadarToCartArgs& args);
+
 }  // namespace rall::tools

@@ -43,7 +43,7 @@ OffsetGrid make_offset_grid(double range_m, double range_rad, int steps) {
     std::vector<double> v(static_cast<size_t>(steps), 0.0);
     if (steps == 1) return v;
     for (int i = 0; i < steps; ++i) v[i] = -range + 2.0 * range * i / (steps - 1);
-    v[steps - 1] = range;          // exact end points
+    v[steps - 1] = range;               // exact end points
     if (steps % 2) v[steps / 2] = 0.0;  // and an exact zero candidate
     return v;
   };
@@ -78,8 +78,7 @@ std::array<double, 6> candidate_theta(const OffsetGrid& grid, int64_t m, int64_t
 namespace detail {
 
 void check_difference_inputs(const char* who, const torch::Tensor& scan_feat,
-                             const torch::Tensor& map_feat, const OffsetGrid& grid,
-                             double res_m) {
+                             const torch::Tensor& map_feat, const OffsetGrid& grid, double res_m) {
   check_embedding(who, "scan_feat", scan_feat);
   check_embedding(who, "map_feat", map_feat);
   if (scan_feat.sizes() != map_feat.sizes()) {

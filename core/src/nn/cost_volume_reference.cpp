@@ -15,8 +15,8 @@ struct GridKey {
   torch::ScalarType dtype = torch::kFloat32;
 
   bool operator==(const GridKey& o) const {
-    return dx_m == o.dx_m && dy_m == o.dy_m && dtheta_rad == o.dtheta_rad &&
-           height == o.height && width == o.width && res_m == o.res_m && dtype == o.dtype;
+    return dx_m == o.dx_m && dy_m == o.dy_m && dtheta_rad == o.dtheta_rad && height == o.height &&
+           width == o.width && res_m == o.res_m && dtype == o.dtype;
   }
 };
 

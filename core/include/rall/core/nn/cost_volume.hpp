@@ -52,14 +52,12 @@ torch::Tensor difference_reference(const torch::Tensor& scan_feat, const torch::
 torch::Tensor difference_fast(const torch::Tensor& scan_feat, const torch::Tensor& map_feat,
                               const OffsetGrid& grid, double res_m, Sampling sampling);
 torch::Tensor difference(const torch::Tensor& scan_feat, const torch::Tensor& map_feat,
-                         const OffsetGrid& grid, double res_m, Sampling sampling,
-                         bool fast = true);
+                         const OffsetGrid& grid, double res_m, Sampling sampling, bool fast = true);
 
 namespace detail {
 // The shared argument checks; `who` prefixes the error messages.
 void check_difference_inputs(const char* who, const torch::Tensor& scan_feat,
-                             const torch::Tensor& map_feat, const OffsetGrid& grid,
-                             double res_m);
+                             const torch::Tensor& map_feat, const OffsetGrid& grid, double res_m);
 }  // namespace detail
 
 }  // namespace rall::core::nn

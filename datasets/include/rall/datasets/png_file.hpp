@@ -1,0 +1,30 @@
+#pragma once
+// PNG files read strictly and written atomically.
+//
+// read_png checks the structure before decoding: the 8-byte signature, IHDR first, and every
+// chunk inside the file up to IEND. A truncated download therefore fails with a message that
+// names the file and the missing bytes, instead of decoding to a partial image.
+#include <filesystem>
+
+#include <opencv2/core.hpp>
+
+namespace rall::datasets {
+
+struct PngHeader {
+  int width = 0;
+  int height = 0;
+  int bit_depth = 0;
+  int color_type = 0;  // 0 gray, 2 RGB, 3 palette, 4 gray + alpha, 6 RGBA
+};
+
+// The IHDR fields, read without decoding the image. Throws metrics::InputError naming the file.
+PngHeader read_png_header(const std::filesystem::path& path);
+
+// The decoded image as stored (cv::IMREAD_UNCHANGED). Throws metrics::InputError naming the
+// file when it is missing, not a PNG, truncated or undecodable.
+cv::Mat read_png(const std::filesystem::path& path);
+
+// Encodes `image` as PNG and writes it to <path>.tmp, then renames it over `path`.
+void write_png_atomically(const std::filesystem::path& path, const cv::Mat& image);
+
+}  // namespace rall::datasets

@@ -1,0 +1,46 @@
+#pragma once
+// Oxford Radar RobotCar radar files (layout from the dataset's SDK, python/radar.py):
+//
+//   radar/<timestamp_us>.png  8-bit gray, one row per azimuth, 11 + bins columns:
+//     bytes 0..7   int64 little-endian timestamp of the azimuth [us since the UNIX epoch]
+//     bytes 8..9   uint16 little-endian encoder count; azimuth = count / 5600 * 2 pi
+//     byte  10     255 = a sensor reading, 0 = interpolated from its neighbours
+//     bytes 11..   the range bins
+//   radar.timestamps           "<timestamp_us> <flag>" per line, one line per scan
+//
+// A scan's file is named by the timestamp of its first azimuth.
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "rall/datasets/radar_scan.hpp"
+
+namespace rall::datasets {
+
+constexpr int kRobotCarMetaBytes = 11;
+
+// Throws metrics::InputError naming the file when it is not a complete 8-bit gray PNG, its
+// size is not sensor.azimuths x (11 + sensor.bins), an encoder count is >= encoder_size, or
+// the azimuth timestamps decrease.
+PolarScan read_robotcar_scan(const std::filesystem::path& png,
+                             const RadarSensor& sensor = cts350x());
+
+struct RobotCarStamp {
+  int64_t stamp_us = 0;
+  int flag = 0;  // the second column (1 throughout the sample)
+};
+
+// Two integer columns per line, timestamps strictly increasing; an empty file is an error.
+std::vector<RobotCarStamp> read_robotcar_timestamps(const std::filesystem::path& path);
+
+struct RobotCarScanFile {
+  int64_t stamp_us = 0;
+  std::filesystem::path path;
+};
+
+// The <timestamp_us>.png files of a radar folder, in time order. Throws metrics::InputError
+// naming the folder when it is missing or holds no scan, or naming a .png whose name is not
+// a timestamp.
+std::vector<RobotCarScanFile> list_robotcar_scans(const std::filesystem::path& folder);
+
+}  // namespace rall::datasets

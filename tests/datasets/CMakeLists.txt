@@ -1,0 +1,8 @@
+rall_add_test(test_datasets_radar
+  test_robotcar_radar.cpp
+  test_robotcar_odometry.cpp
+  test_mulran_radar.cpp
+  test_polar_to_cartesian.cpp
+  test_radar_malformed.cpp
+  test_azimuth_direction_on_maps.cpp
+  LIBS rall_datasets)
