@@ -32,6 +32,7 @@ BENCHMARK(BM_UNet)
     ->ArgsProduct({{128, 256, 512}, {1, 2}})
     ->ArgNames({"H", "threads"})
     ->Unit(benchmark::kMillisecond)
+    ->MinWarmUpTime(0.5)
     ->UseRealTime();
 
 void BM_PatchNet(benchmark::State& state) {
@@ -49,6 +50,7 @@ BENCHMARK(BM_PatchNet)
     ->ArgsProduct({{256, 512}, {27, 125, 343}, {2}})
     ->ArgNames({"H", "n", "threads"})
     ->Unit(benchmark::kMillisecond)
+    ->MinWarmUpTime(1.0)
     ->UseRealTime();
 
 void measurement_model(benchmark::State& state, const std::string& preset) {
@@ -67,9 +69,10 @@ void measurement_model(benchmark::State& state, const std::string& preset) {
 
 void BM_MeasurementModel_quick(benchmark::State& state) { measurement_model(state, "quick"); }
 void BM_MeasurementModel_paper(benchmark::State& state) { measurement_model(state, "paper"); }
+// Warm-up first: oneDNN builds its kernels on the first call of each shape.
 BENCHMARK(BM_MeasurementModel_quick)->Name("BM_MeasurementModel/quick")->Arg(1)->Arg(2)
-    ->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->ArgName("threads")->Unit(benchmark::kMillisecond)->MinWarmUpTime(2.0)->UseRealTime();
 BENCHMARK(BM_MeasurementModel_paper)->Name("BM_MeasurementModel/paper")->Arg(1)->Arg(2)
-    ->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+    ->ArgName("threads")->Unit(benchmark::kMillisecond)->MinWarmUpTime(1.0)->UseRealTime();
 
 }  // namespace

@@ -35,6 +35,10 @@ PatchNetImpl::PatchNetImpl(int64_t candidates_, int64_t patch_grid_)
   seq->push_back(BatchNorm2d(BatchNorm2dOptions(candidates)));
   seq->push_back(ReLU());
   net = register_module("net", seq);
+  // Channels-last (NHWC) lets oneDNN run these n-to-n convolutions about twice as fast as the
+  // default layout (171 -> 89 ms for the quick preset's 64 patches x 125 candidates, 2 threads).
+  for (auto& p : net->parameters())
+    if (p.dim() == 4) p.set_data(p.contiguous(torch::MemoryFormat::ChannelsLast));
 }
 
 torch::Tensor PatchNetImpl::patches_of(const torch::Tensor& d) const {
@@ -55,7 +59,9 @@ torch::Tensor PatchNetImpl::forward(const torch::Tensor& difference) {
   scores.reserve(static_cast<std::size_t>(difference.size(0)));
   if (is_training()) {
     for (int64_t b = 0; b < difference.size(0); ++b) {
-      const torch::Tensor out = net->forward(patches_of(difference[b]));  // (k^2, n, 1, 1)
+      const torch::Tensor patches =
+          patches_of(difference[b]).contiguous(torch::MemoryFormat::ChannelsLast);
+      const torch::Tensor out = net->forward(patches);  // (k^2, n, 1, 1)
       scores.push_back(out.mean(0).flatten());
     }
     return torch::stack(scores);
@@ -63,7 +69,8 @@ torch::Tensor PatchNetImpl::forward(const torch::Tensor& difference) {
   const int64_t batch = difference.size(0), k2 = patch_grid * patch_grid;
   std::vector<torch::Tensor> all;
   for (int64_t b = 0; b < batch; ++b) all.push_back(patches_of(difference[b]));
-  const torch::Tensor out = net->forward(torch::cat(all));  // (batch k^2, n, 1, 1)
+  const torch::Tensor out =
+      net->forward(torch::cat(all).contiguous(torch::MemoryFormat::ChannelsLast));
   return out.reshape({batch, k2, candidates}).mean(1);
 }
 
