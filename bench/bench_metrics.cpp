@@ -11,7 +11,8 @@
 namespace {
 
 std::filesystem::path release_dir() {
-  if (const char* env = std::getenv("RALL_DATA_DIR")) return std::filesystem::path(env) / "rall-official";
+  if (const char* env = std::getenv("RALL_DATA_DIR"))
+    return std::filesystem::path(env) / "rall-official";
   return std::filesystem::path(RALL_SHARED_DATA_DIR) / "rall-official";
 }
 
@@ -27,8 +28,8 @@ const rall::tools::ExampleLoop& example() {
 void BM_Ate(benchmark::State& state) {
   const auto& loop = example();
   for (auto _ : state) {
-    benchmark::DoNotOptimize(rall::metrics::compute_ate(loop.gt, loop.est,
-                                                        rall::metrics::Alignment::kNone));
+    benchmark::DoNotOptimize(
+        rall::metrics::compute_ate(loop.gt, loop.est, rall::metrics::Alignment::kNone));
   }
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(loop.gt.size()));
 }
@@ -36,14 +37,16 @@ BENCHMARK(BM_Ate)->Unit(benchmark::kMillisecond);
 
 void BM_KittiDrift(benchmark::State& state) {
   const auto& loop = example();
-  for (auto _ : state) benchmark::DoNotOptimize(rall::metrics::compute_kitti_drift(loop.gt, loop.est));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(rall::metrics::compute_kitti_drift(loop.gt, loop.est));
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(loop.gt.size()));
 }
 BENCHMARK(BM_KittiDrift)->Unit(benchmark::kMillisecond);
 
 void BM_RpgRelative(benchmark::State& state) {
   const auto& loop = example();
-  for (auto _ : state) benchmark::DoNotOptimize(rall::metrics::compute_rpg_relative(loop.gt, loop.est));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(rall::metrics::compute_rpg_relative(loop.gt, loop.est));
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(loop.gt.size()));
 }
 BENCHMARK(BM_RpgRelative)->Unit(benchmark::kMillisecond);
@@ -51,8 +54,8 @@ BENCHMARK(BM_RpgRelative)->Unit(benchmark::kMillisecond);
 void BM_EvaluateAll(benchmark::State& state) {
   const auto& loop = example();
   for (auto _ : state) {
-    benchmark::DoNotOptimize(rall::metrics::evaluate_trajectory(loop.gt, loop.est, loop.covariances,
-                                                                rall::metrics::EvaluationOptions{}));
+    benchmark::DoNotOptimize(rall::metrics::evaluate_trajectory(
+        loop.gt, loop.est, loop.covariances, rall::metrics::EvaluationOptions{}));
   }
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(loop.gt.size()));
 }

@@ -67,12 +67,28 @@ void measurement_model(benchmark::State& state, const std::string& preset) {
   state.counters["peak_rss_mb"] = peak_rss_mb();
 }
 
-void BM_MeasurementModel_quick(benchmark::State& state) { measurement_model(state, "quick"); }
-void BM_MeasurementModel_paper(benchmark::State& state) { measurement_model(state, "paper"); }
+void BM_MeasurementModel_quick(benchmark::State& state) {
+  measurement_model(state, "quick");
+}
+void BM_MeasurementModel_paper(benchmark::State& state) {
+  measurement_model(state, "paper");
+}
 // Warm-up first: oneDNN builds its kernels on the first call of each shape.
-BENCHMARK(BM_MeasurementModel_quick)->Name("BM_MeasurementModel/quick")->Arg(1)->Arg(2)
-    ->ArgName("threads")->Unit(benchmark::kMillisecond)->MinWarmUpTime(2.0)->UseRealTime();
-BENCHMARK(BM_MeasurementModel_paper)->Name("BM_MeasurementModel/paper")->Arg(1)->Arg(2)
-    ->ArgName("threads")->Unit(benchmark::kMillisecond)->MinWarmUpTime(1.0)->UseRealTime();
+BENCHMARK(BM_MeasurementModel_quick)
+    ->Name("BM_MeasurementModel/quick")
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->Unit(benchmark::kMillisecond)
+    ->MinWarmUpTime(2.0)
+    ->UseRealTime();
+BENCHMARK(BM_MeasurementModel_paper)
+    ->Name("BM_MeasurementModel/paper")
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->Unit(benchmark::kMillisecond)
+    ->MinWarmUpTime(1.0)
+    ->UseRealTime();
 
 }  // namespace

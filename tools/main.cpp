@@ -14,8 +14,12 @@ int main(int argc, char** argv) {
 
   EvaluateArgs ev;
   auto* evaluate = app.add_subcommand("evaluate", "Evaluate an estimated trajectory against GT");
-  evaluate->add_option("--gt", ev.gt, "Ground-truth trajectory")->required()->check(CLI::ExistingFile);
-  evaluate->add_option("--est", ev.est, "Estimated trajectory")->required()->check(CLI::ExistingFile);
+  evaluate->add_option("--gt", ev.gt, "Ground-truth trajectory")
+      ->required()
+      ->check(CLI::ExistingFile);
+  evaluate->add_option("--est", ev.est, "Estimated trajectory")
+      ->required()
+      ->check(CLI::ExistingFile);
   evaluate->add_option("--format", ev.format, "rall | rall-rel | kitti | tum (default: detect)");
   evaluate->add_option("--gt-format", ev.gt_format, "GT format when it differs from --format");
   evaluate->add_option("--cov", ev.cov, "Per-frame covariances (9 numbers per line)")
@@ -33,7 +37,8 @@ int main(int argc, char** argv) {
   table->require_subcommand(1);
   auto* table_ro = table->add_subcommand("ro", "Release odometry vs GT (the 'Our RO' columns)");
   table_ro->add_option("--data", ro.data, "The release's data folder (rall-official)")
-      ->required()->check(CLI::ExistingDirectory);
+      ->required()
+      ->check(CLI::ExistingDirectory);
   table_ro->add_option("--out", ro.out, "Output folder for ro_table.json and ro_table.md")
       ->required();
   table_ro->add_option("--paper", ro.paper, "paper_values.json (default: results/ of the source)");
@@ -41,8 +46,12 @@ int main(int argc, char** argv) {
 
   CheckArgs ck;
   auto* check = app.add_subcommand("check", "Compare a report with a committed baseline");
-  check->add_option("--baseline", ck.baseline, "Baseline JSON")->required()->check(CLI::ExistingFile);
-  check->add_option("--report", ck.report, "Fresh JSON report")->required()->check(CLI::ExistingFile);
+  check->add_option("--baseline", ck.baseline, "Baseline JSON")
+      ->required()
+      ->check(CLI::ExistingFile);
+  check->add_option("--report", ck.report, "Fresh JSON report")
+      ->required()
+      ->check(CLI::ExistingFile);
   check->add_option("--rel-tol", ck.rel, "Relative tolerance")->capture_default_str();
   check->add_option("--abs-tol", ck.abs, "Absolute tolerance")->capture_default_str();
   check->add_option("--tolerance", ck.overrides, "Per-key override PATTERN=REL[,ABS]");
@@ -51,11 +60,14 @@ int main(int argc, char** argv) {
   EmbedArgs em;
   auto* embed = app.add_subcommand("embed", "Run the embedding networks on a scan and a map image");
   embed->add_option("--weights", em.weights, "safetensors weights (official names)")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   embed->add_option("--scan", em.scan, "8-bit radar image, sides divisible by 16")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   embed->add_option("--map", em.map, "8-bit map image, sides divisible by 16")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   embed->add_option("--out", em.out, "Output folder for the four .npy files")->required();
   embed->add_option("--threads", em.threads, "CPU threads")->capture_default_str();
 
@@ -68,22 +80,28 @@ int main(int argc, char** argv) {
   auto* radar_to_cart =
       app.add_subcommand("radar-to-cart", "Convert a polar radar scan to a cartesian 8-bit PNG");
   radar_to_cart->add_option("--input", rc.input, "RobotCar PNG, MulRan polar PNG or MulRan ray CSV")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   radar_to_cart->add_option("--size", rc.size, "Output width and height in pixels")
-      ->capture_default_str()->check(CLI::Range(1, 16384));
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16384));
   radar_to_cart->add_option("--res", rc.res, "Output resolution in metres per pixel")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   radar_to_cart->add_option("--out", rc.out, "Output PNG (written atomically)")->required();
-  radar_to_cart->add_option("--format", rc.format,
-                            "robotcar | mulran-polar | mulran-ray (default: detect)")
+  radar_to_cart
+      ->add_option("--format", rc.format, "robotcar | mulran-polar | mulran-ray (default: detect)")
       ->check(CLI::IsMember({"robotcar", "mulran-polar", "mulran-ray"}));
   radar_to_cart->add_option("--sampling", rc.sampling, "bilinear | nearest")
-      ->capture_default_str()->check(CLI::IsMember({"bilinear", "nearest"}));
-  radar_to_cart->add_option("--range-res", rc.range_res,
-                            "Metres per range bin (default: 0.0432 RobotCar, 0.05952 MulRan)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"bilinear", "nearest"}));
+  radar_to_cart
+      ->add_option("--range-res", rc.range_res,
+                   "Metres per range bin (default: 0.0432 RobotCar, 0.05952 MulRan)")
       ->check(CLI::PositiveNumber);
   radar_to_cart->add_option("--gain", rc.gain, "Multiply intensities (saturating), for viewing")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
 
   CLI11_PARSE(app, argc, argv);
   try {

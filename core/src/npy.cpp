@@ -64,8 +64,7 @@ void write_npy(const std::filesystem::path& path, const NpyArray& array) {
   if (static_cast<std::size_t>(count) != array.data.size()) {
     throw std::invalid_argument(path.string() + ": data size does not match the shape");
   }
-  std::string header =
-      "{'descr': '<f4', 'fortran_order': False, 'shape': (" + dims + "), }";
+  std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + dims + "), }";
   const std::size_t unpadded = 10 + header.size() + 1;
   header.append((64 - unpadded % 64) % 64, ' ');
   header.push_back('\n');

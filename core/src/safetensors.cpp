@@ -8,7 +8,9 @@ namespace rall::core {
 
 namespace {
 
-std::size_t element_size(TensorDType dtype) { return dtype == TensorDType::kF32 ? 4 : 8; }
+std::size_t element_size(TensorDType dtype) {
+  return dtype == TensorDType::kF32 ? 4 : 8;
+}
 
 TensorDType parse_dtype(const std::string& name, const std::string& where) {
   if (name == "F32") return TensorDType::kF32;
@@ -16,7 +18,9 @@ TensorDType parse_dtype(const std::string& name, const std::string& where) {
   throw std::runtime_error(where + ": unsupported dtype " + name + " (expected F32 or I64)");
 }
 
-const char* dtype_name(TensorDType dtype) { return dtype == TensorDType::kF32 ? "F32" : "I64"; }
+const char* dtype_name(TensorDType dtype) {
+  return dtype == TensorDType::kF32 ? "F32" : "I64";
+}
 
 uint64_t read_le64(const unsigned char* p) {
   uint64_t v = 0;

@@ -76,9 +76,8 @@ void check_release_folder(const std::filesystem::path& root,
     }
   }
   if (!missing.empty()) {
-    throw std::runtime_error("release folder " + root.string() +
-                             " is incomplete; missing:" + missing +
-                             "\n(expected the data/ folder of the public RaLL release)");
+    throw std::runtime_error("release folder " + root.string() + " is incomplete; missing:" +
+                             missing + "\n(expected the data/ folder of the public RaLL release)");
   }
 }
 

@@ -17,11 +17,16 @@ Alignment parse_alignment(const std::string& name) {
 
 std::string alignment_name(Alignment alignment) {
   switch (alignment) {
-    case Alignment::kNone: return "none";
-    case Alignment::kFirst: return "first";
-    case Alignment::kSe2: return "se2";
-    case Alignment::kSe3: return "se3";
-    case Alignment::kSim3: return "sim3";
+    case Alignment::kNone:
+      return "none";
+    case Alignment::kFirst:
+      return "first";
+    case Alignment::kSe2:
+      return "se2";
+    case Alignment::kSe3:
+      return "se3";
+    case Alignment::kSim3:
+      return "sim3";
   }
   return "unknown";
 }
@@ -30,7 +35,8 @@ namespace {
 
 Eigen::Matrix3Xd positions(const Trajectory& t, std::size_t n) {
   Eigen::Matrix3Xd p(3, static_cast<Eigen::Index>(n));
-  for (std::size_t i = 0; i < n; ++i) p.col(static_cast<Eigen::Index>(i)) = t.poses[i].translation();
+  for (std::size_t i = 0; i < n; ++i)
+    p.col(static_cast<Eigen::Index>(i)) = t.poses[i].translation();
   return p;
 }
 
@@ -50,8 +56,9 @@ AlignmentResult fit_alignment(const Trajectory& gt, const Trajectory& est, Align
     result.translation = move.translation();
     return result;
   }
-  if (n < 2) throw std::invalid_argument("alignment " + alignment_name(alignment) +
-                                         " needs at least two poses");
+  if (n < 2)
+    throw std::invalid_argument("alignment " + alignment_name(alignment) +
+                                " needs at least two poses");
 
   const Eigen::Matrix3Xd src = positions(est, n);
   const Eigen::Matrix3Xd dst = positions(gt, n);
@@ -73,8 +80,8 @@ AlignmentResult fit_alignment(const Trajectory& gt, const Trajectory& est, Align
 Trajectory apply_alignment(const Trajectory& est, const AlignmentResult& alignment) {
   Trajectory out = est;
   for (Pose3& pose : out.poses) {
-    const Eigen::Vector3d p = alignment.scale * (alignment.rotation * pose.translation()) +
-                              alignment.translation;
+    const Eigen::Vector3d p =
+        alignment.scale * (alignment.rotation * pose.translation()) + alignment.translation;
     pose.linear() = alignment.rotation * pose.linear();
     pose.translation() = p;
   }

@@ -5,7 +5,9 @@
 
 namespace rall::metrics {
 
-std::vector<int> kitti_default_lengths() { return {100, 200, 300, 400, 500, 600, 700, 800}; }
+std::vector<int> kitti_default_lengths() {
+  return {100, 200, 300, 400, 500, 600, 700, 800};
+}
 
 namespace {
 
@@ -30,8 +32,8 @@ std::vector<KittiSegmentError> kitti_segment_errors(const Trajectory& gt, const 
     for (int length : lengths_m) {
       // First frame whose distance exceeds dist[first] + length (strictly, as the devkit).
       const double target = dist[first] + static_cast<double>(length);
-      const auto it = std::upper_bound(dist.begin() + static_cast<std::ptrdiff_t>(first),
-                                       dist.end(), target);
+      const auto it =
+          std::upper_bound(dist.begin() + static_cast<std::ptrdiff_t>(first), dist.end(), target);
       if (it == dist.end()) continue;
       const std::size_t last = static_cast<std::size_t>(it - dist.begin());
       // The devkit's order: inv(delta_est) * delta_gt (RPE uses the inverse of this).

@@ -19,8 +19,7 @@ std::vector<double> nees_values(const Trajectory& gt, const Trajectory& est,
                             est.poses[i].translation().y() - gt.poses[i].translation().y(),
                             wrap_angle(yaw_of(est.poses[i]) - yaw_of(gt.poses[i])));
     const Eigen::LDLT<Cov3> ldlt(covariances[i]);
-    if (ldlt.info() != Eigen::Success || !ldlt.isPositive() ||
-        ldlt.vectorD().minCoeff() <= 0.0) {
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || ldlt.vectorD().minCoeff() <= 0.0) {
       throw std::invalid_argument("covariance of frame " + std::to_string(i) +
                                   " is not positive definite");
     }

@@ -19,7 +19,9 @@ std::string read_all(const std::filesystem::path& path) {
   return buffer.str();
 }
 
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == ','; }
+bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == ',';
+}
 
 }  // namespace
 

@@ -7,10 +7,10 @@ namespace rall::metrics {
 using nlohmann::json;
 
 json to_json(const AteResult& r) {
-  return {{"align", alignment_name(r.align)},  {"frames", r.frames},
-          {"trans_rmse_m", r.trans_rmse_m},    {"trans_median_m", r.trans_median_m},
-          {"trans_mean_m", r.trans_mean_m},    {"trans_max_m", r.trans_max_m},
-          {"rot_rmse_deg", r.rot_rmse_deg},    {"rot_median_deg", r.rot_median_deg},
+  return {{"align", alignment_name(r.align)}, {"frames", r.frames},
+          {"trans_rmse_m", r.trans_rmse_m},   {"trans_median_m", r.trans_median_m},
+          {"trans_mean_m", r.trans_mean_m},   {"trans_max_m", r.trans_max_m},
+          {"rot_rmse_deg", r.rot_rmse_deg},   {"rot_median_deg", r.rot_median_deg},
           {"rot_mean_deg", r.rot_mean_deg}};
 }
 

@@ -13,8 +13,8 @@ RpeResult compute_rpe(const Trajectory& gt, const Trajectory& est, std::size_t d
   std::vector<double> trans, rot;
   for (std::size_t i = 0; i + delta_frames < n; ++i) {
     const std::size_t j = i + delta_frames;
-    const Eigen::Matrix4d error = relative_motion_error(gt.poses[i], gt.poses[j], est.poses[i],
-                                                       est.poses[j]);
+    const Eigen::Matrix4d error =
+        relative_motion_error(gt.poses[i], gt.poses[j], est.poses[i], est.poses[j]);
     trans.push_back(error.topRightCorner<3, 1>().norm());
     rot.push_back(rotation_angle(error.topLeftCorner<3, 3>()) * 180.0 / M_PI);
   }

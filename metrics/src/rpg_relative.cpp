@@ -24,14 +24,15 @@ std::vector<std::size_t> comparison_indices(const std::vector<double>& dist, dou
   const std::size_t n = dist.size();
   for (std::size_t start = 0; start < n; ++start) {
     const double target = dist[start] + length;
-    const auto lower = std::lower_bound(dist.begin() + static_cast<std::ptrdiff_t>(start),
-                                        dist.end(), target);
+    const auto lower =
+        std::lower_bound(dist.begin() + static_cast<std::ptrdiff_t>(start), dist.end(), target);
     std::size_t best = n;
     double best_error = max_diff;
     // Candidate below the target: the first index of the run holding the largest value < target.
     if (lower != dist.begin() + static_cast<std::ptrdiff_t>(start)) {
       const double below = *(lower - 1);
-      auto run_start = std::lower_bound(dist.begin() + static_cast<std::ptrdiff_t>(start), lower, below);
+      auto run_start =
+          std::lower_bound(dist.begin() + static_cast<std::ptrdiff_t>(start), lower, below);
       const double e = std::abs(below - target);
       if (e < best_error) {
         best_error = e;

@@ -26,10 +26,14 @@ TrajectoryFormat parse_trajectory_format(const std::string& name) {
 
 std::string format_name(TrajectoryFormat format) {
   switch (format) {
-    case TrajectoryFormat::kRall: return "rall";
-    case TrajectoryFormat::kRallRel: return "rall-rel";
-    case TrajectoryFormat::kKitti: return "kitti";
-    case TrajectoryFormat::kTum: return "tum";
+    case TrajectoryFormat::kRall:
+      return "rall";
+    case TrajectoryFormat::kRallRel:
+      return "rall-rel";
+    case TrajectoryFormat::kKitti:
+      return "kitti";
+    case TrajectoryFormat::kTum:
+      return "tum";
   }
   return "unknown";
 }
@@ -72,8 +76,8 @@ Pose3 tum_pose(const std::filesystem::path& path, const NumberRow& row) {
 
 Trajectory read_trajectory(const std::filesystem::path& path, TrajectoryFormat format) {
   if (format == TrajectoryFormat::kRallRel) {
-    throw std::invalid_argument(path.string() +
-                                ": rall-rel holds relative steps; read it with read_odometry_steps");
+    throw std::invalid_argument(
+        path.string() + ": rall-rel holds relative steps; read it with read_odometry_steps");
   }
   const std::vector<NumberRow> rows = read_number_rows(path);
   Trajectory trajectory;
@@ -93,7 +97,8 @@ Trajectory read_trajectory(const std::filesystem::path& path, TrajectoryFormat f
         trajectory.poses.push_back(tum_pose(path, row));
         trajectory.stamps_s.push_back(row.values[0]);
         break;
-      case TrajectoryFormat::kRallRel: break;
+      case TrajectoryFormat::kRallRel:
+        break;
     }
   }
   return trajectory;
@@ -179,17 +184,19 @@ void write_trajectory(const std::filesystem::path& path, const Trajectory& traje
     const Pose3& p = trajectory.poses[i];
     const Eigen::Vector3d t = p.translation();
     switch (format) {
-      case TrajectoryFormat::kRall: append_numbers(out, {t.x(), t.y(), yaw_of(p)}); break;
+      case TrajectoryFormat::kRall:
+        append_numbers(out, {t.x(), t.y(), yaw_of(p)});
+        break;
       case TrajectoryFormat::kKitti: {
         const Eigen::Matrix4d m = p.matrix();
-        append_numbers(out, {m(0, 0), m(0, 1), m(0, 2), m(0, 3), m(1, 0), m(1, 1), m(1, 2),
-                             m(1, 3), m(2, 0), m(2, 1), m(2, 2), m(2, 3)});
+        append_numbers(out, {m(0, 0), m(0, 1), m(0, 2), m(0, 3), m(1, 0), m(1, 1), m(1, 2), m(1, 3),
+                             m(2, 0), m(2, 1), m(2, 2), m(2, 3)});
         break;
       }
       case TrajectoryFormat::kTum: {
         const Eigen::Quaterniond q(p.linear());
-        const double stamp = trajectory.stamps_s.empty() ? static_cast<double>(i)
-                                                         : trajectory.stamps_s[i];
+        const double stamp =
+            trajectory.stamps_s.empty() ? static_cast<double>(i) : trajectory.stamps_s[i];
         append_numbers(out, {stamp, t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()});
         break;
       }
@@ -198,9 +205,9 @@ void write_trajectory(const std::filesystem::path& path, const Trajectory& traje
         const Pose3& prev = trajectory.poses[i - 1];
         const double th = yaw_of(prev);
         const Eigen::Vector3d d = t - prev.translation();
-        append_numbers(out, {std::cos(th) * d.x() + std::sin(th) * d.y(),
-                             -std::sin(th) * d.x() + std::cos(th) * d.y(),
-                             wrap_angle(yaw_of(p) - th)});
+        append_numbers(out,
+                       {std::cos(th) * d.x() + std::sin(th) * d.y(),
+                        -std::sin(th) * d.x() + std::cos(th) * d.y(), wrap_angle(yaw_of(p) - th)});
         break;
       }
     }
@@ -212,8 +219,8 @@ void write_covariances(const std::filesystem::path& path, const std::vector<Cov3
   std::string out;
   out.reserve(covariances.size() * 120);
   for (const Cov3& c : covariances) {
-    append_numbers(out, {c(0, 0), c(0, 1), c(0, 2), c(1, 0), c(1, 1), c(1, 2), c(2, 0), c(2, 1),
-                         c(2, 2)});
+    append_numbers(
+        out, {c(0, 0), c(0, 1), c(0, 2), c(1, 0), c(1, 1), c(1, 2), c(2, 0), c(2, 1), c(2, 2)});
   }
   write_text_atomically(path, out);
 }

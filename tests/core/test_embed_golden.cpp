@@ -18,7 +18,8 @@ double max_abs_error(const cv::Mat& ours, const NpyArray& golden) {
   double worst = 0;
   for (int r = 0; r < ours.rows; ++r)
     for (int c = 0; c < ours.cols; ++c) {
-      const double d = std::abs(ours.at<float>(r, c) - golden.data[static_cast<std::size_t>(r * ours.cols + c)]);
+      const double d =
+          std::abs(ours.at<float>(r, c) - golden.data[static_cast<std::size_t>(r * ours.cols + c)]);
       worst = std::max(worst, d);
     }
   return worst;

@@ -56,7 +56,9 @@ TEST(OffsetRecovery, MadVolumePeaksAtTheOffsetThatUndoesThePerturbation) {
                 nt = static_cast<int64_t>(grid.dtheta_rad.size());
   const double deg = M_PI / 180.0;
   // Asymmetric offsets: different x, y and theta, both signs.
-  const Pose2 offsets[] = {{2.0, -4.0, 2.0 * deg}, {-4.0, 2.0, -4.0 * deg}, {4.0, 0.0, -2.0 * deg},
+  const Pose2 offsets[] = {{2.0, -4.0, 2.0 * deg},
+                           {-4.0, 2.0, -4.0 * deg},
+                           {4.0, 0.0, -2.0 * deg},
                            {-2.0, 4.0, 4.0 * deg}};
 
   for (const MapCase& mc : cases) {

@@ -32,7 +32,8 @@ std::pair<torch::Tensor, torch::Tensor> fixed_batch(int64_t n, int64_t size) {
     for (int k = 0; k < 6; ++k) {
       const int64_t r = torch::randint(4, size - 12, {1}).item<int64_t>();
       const int64_t c = torch::randint(4, size - 12, {1}).item<int64_t>();
-      scan.index_put_({b, 0, torch::indexing::Slice(r, r + 6), torch::indexing::Slice(c, c + 3)}, 1.0);
+      scan.index_put_({b, 0, torch::indexing::Slice(r, r + 6), torch::indexing::Slice(c, c + 3)},
+                      1.0);
     }
   scan += 0.05 * torch::rand({n, 1, size, size});
   const torch::Tensor map = torch::roll(scan, {1, -1}, {2, 3}).clamp(0, 1);
@@ -128,8 +129,8 @@ TEST(RallNet, OneStepOnL1L2ReachesEveryConvolutionAndLowersTheLoss) {
   RallNet net(config);
   net->train();
   const auto [scan, map] = fixed_batch(2, config.image_px);
-  const torch::Tensor truth = torch::tensor({{1.0, -1.0, 0.0}, {-1.0, 1.0, 2.0 * M_PI / 180}},
-                                            torch::kFloat32);
+  const torch::Tensor truth =
+      torch::tensor({{1.0, -1.0, 0.0}, {-1.0, 1.0, 2.0 * M_PI / 180}}, torch::kFloat32);
   auto loss_of = [&] {
     return offset_losses(net->forward(scan, map), truth, net->grid, config).total;
   };

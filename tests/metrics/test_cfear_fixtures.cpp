@@ -30,8 +30,8 @@ std::map<std::string, double> read_result(const std::filesystem::path& path) {
 
 // The printed value has three decimals: ours must round to it.
 void expect_printed(double ours, double printed, const std::string& what) {
-  EXPECT_LE(std::abs(ours - printed), 0.0005 + 1e-9) << what << ": ours " << ours
-                                                     << ", printed " << printed;
+  EXPECT_LE(std::abs(ours - printed), 0.0005 + 1e-9)
+      << what << ": ours " << ours << ", printed " << printed;
 }
 
 class CfearFixture : public ::testing::TestWithParam<std::string> {};

@@ -3,28 +3,15 @@
 #include <cmath>
 
 #include "rall/metrics/kitti_drift.hpp"
+#include "straight_track.hpp"
 
 using namespace rall::metrics;
 
-namespace {
-
-// 1 m steps along x; the estimate with a scale factor and a heading drift per frame.
-void straight(int n, double scale, double yaw_per_frame_rad, Trajectory& gt, Trajectory& est) {
-  double x = 0, y = 0, th = 0;
-  for (int i = 0; i < n; ++i) {
-    gt.poses.push_back(pose_from_xytheta(i, 0, 0));
-    est.poses.push_back(pose_from_xytheta(x, y, th));
-    x += scale * std::cos(th);
-    y += scale * std::sin(th);
-    th += yaw_per_frame_rad;
-  }
-}
-
-}  // namespace
+using test::straight_track;
 
 TEST(KittiDrift, ScaleErrorOnAStraightLine) {
   Trajectory gt, est;
-  straight(1000, 1.01, 0.0, gt, est);
+  straight_track(1000, 1.01, 0.0, gt, est);
   const KittiResult r = compute_kitti_drift(gt, est);
   // A segment of length L ends at the first frame beyond L, i.e. L + 1 m away: error 0.01 (L+1).
   const KittiLengthStats& s100 = r.per_length.at(100);
@@ -41,7 +28,7 @@ TEST(KittiDrift, ScaleErrorOnAStraightLine) {
 TEST(KittiDrift, ConstantYawRateBias) {
   Trajectory gt, est;
   const double bias = 0.001;  // rad per frame
-  straight(1000, 1.0, bias, gt, est);
+  straight_track(1000, 1.0, bias, gt, est);
   const KittiResult r = compute_kitti_drift(gt, est, {100});
   // Over a 101-frame segment the heading error is 101 * bias.
   EXPECT_NEAR(r.rot_deg_per_m, 101.0 * bias / 100.0 * 180.0 / M_PI, 1e-9);

@@ -3,23 +3,11 @@
 #include <cmath>
 
 #include "rall/metrics/rpg_relative.hpp"
+#include "straight_track.hpp"
 
 using namespace rall::metrics;
 
-namespace {
-
-void straight(int n, double scale, double yaw_per_frame, Trajectory& gt, Trajectory& est) {
-  double x = 0, y = 0, th = 0;
-  for (int i = 0; i < n; ++i) {
-    gt.poses.push_back(pose_from_xytheta(i, 0, 0));
-    est.poses.push_back(pose_from_xytheta(x, y, th));
-    x += scale * std::cos(th);
-    y += scale * std::sin(th);
-    th += yaw_per_frame;
-  }
-}
-
-}  // namespace
+using test::straight_track;
 
 TEST(RpgRelative, DefaultLengthsArePercentagesTruncated) {
   const auto lengths = rpg_default_lengths(1234.5678, {0.1, 0.2, 0.3, 0.4, 0.5});
@@ -31,7 +19,7 @@ TEST(RpgRelative, DefaultLengthsArePercentagesTruncated) {
 
 TEST(RpgRelative, Sim3ScaleCancelsAUniformScaleError) {
   Trajectory gt, est;
-  straight(1001, 1.02, 0.0, gt, est);  // path of 1000 m
+  straight_track(1001, 1.02, 0.0, gt, est);  // path of 1000 m
   const RpgResult r = compute_rpg_relative(gt, est);
   EXPECT_EQ(r.align, Alignment::kSim3);
   EXPECT_NEAR(r.scale, 1.0 / 1.02, 1e-9);
@@ -43,7 +31,7 @@ TEST(RpgRelative, Sim3ScaleCancelsAUniformScaleError) {
 
 TEST(RpgRelative, WithoutScaleTheErrorIsTheScaleAndNearEndSegmentsCount) {
   Trajectory gt, est;
-  straight(1001, 1.02, 0.0, gt, est);
+  straight_track(1001, 1.02, 0.0, gt, est);
   RpgOptions options;
   options.align = Alignment::kNone;
   options.lengths_m = {100.0};
@@ -66,7 +54,7 @@ TEST(RpgRelative, WithoutScaleTheErrorIsTheScaleAndNearEndSegmentsCount) {
 TEST(RpgRelative, YawErrorOfAConstantBias) {
   Trajectory gt, est;
   const double bias = 0.0005;
-  straight(1001, 1.0, bias, gt, est);
+  straight_track(1001, 1.0, bias, gt, est);
   RpgOptions options;
   options.align = Alignment::kNone;
   options.lengths_m = {200.0};

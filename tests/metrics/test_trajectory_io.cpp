@@ -63,7 +63,8 @@ TEST(TrajectoryIo, KittiKeepsFullSe3) {
 
 TEST(TrajectoryIo, TumQuaternionOrderIsXyzw) {
   // 90 degrees about z: qz = qw = sqrt(0.5).
-  const fs::path path = temp_file("tum.txt", "# t x y z qx qy qz qw\n12.5 1 2 0 0 0 0.7071067811865476 0.7071067811865476\n");
+  const fs::path path = temp_file(
+      "tum.txt", "# t x y z qx qy qz qw\n12.5 1 2 0 0 0 0.7071067811865476 0.7071067811865476\n");
   EXPECT_EQ(detect_trajectory_format(path), TrajectoryFormat::kTum);
   const Trajectory t = read_trajectory(path, TrajectoryFormat::kTum);
   ASSERT_EQ(t.size(), 1u);
@@ -120,7 +121,8 @@ TEST(TrajectoryIo, RelativeOdometryIntegratesInTheBodyFrame) {
 
 TEST(TrajectoryIo, RelativeWriteInvertsIntegration) {
   Trajectory t;
-  t.poses = {pose_from_xytheta(0, 0, 0.5), pose_from_xytheta(1, 1, 0.7), pose_from_xytheta(1, 3, -2.9)};
+  t.poses = {pose_from_xytheta(0, 0, 0.5), pose_from_xytheta(1, 1, 0.7),
+             pose_from_xytheta(1, 3, -2.9)};
   const fs::path path = fs::temp_directory_path() / "rall_test_io" / "rel.txt";
   write_trajectory(path, t, TrajectoryFormat::kRallRel);
   const Trajectory back = integrate_odometry(t.poses[0], read_odometry_steps(path));

@@ -23,16 +23,16 @@ inline bool running_in_ci() {
 }  // namespace rall::test
 
 // Use at the top of a test body: yields the data folder, or fails (CI) / skips (elsewhere).
-#define RALL_REQUIRE_SHARED_DATA(var, subpath)                                              \
+#define RALL_REQUIRE_SHARED_DATA(var, subpath)                                             \
   const std::filesystem::path var = ::rall::test::shared_data_dir() / (subpath);           \
-  do {                                                                                      \
-    if (!std::filesystem::exists(var)) {                                                    \
-      if (::rall::test::running_in_ci()) {                                                  \
-        FAIL() << "reference data missing in CI: " << var                                   \
-               << " (CI must have ../shared/data beside the clone)";                        \
-      } else {                                                                              \
-        GTEST_SKIP() << "reference data not found at " << var                               \
-                     << "; set RALL_DATA_DIR or place ../shared/data beside the checkout";  \
-      }                                                                                     \
-    }                                                                                       \
+  do {                                                                                     \
+    if (!std::filesystem::exists(var)) {                                                   \
+      if (::rall::test::running_in_ci()) {                                                 \
+        FAIL() << "reference data missing in CI: " << var                                  \
+               << " (CI must have ../shared/data beside the clone)";                       \
+      } else {                                                                             \
+        GTEST_SKIP() << "reference data not found at " << var                              \
+                     << "; set RALL_DATA_DIR or place ../shared/data beside the checkout"; \
+      }                                                                                    \
+    }                                                                                      \
   } while (0)

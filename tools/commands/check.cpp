@@ -23,7 +23,8 @@ nlohmann::json read_json(const std::string& path) {
 int run_check(const CheckArgs& args) {
   CheckOptions options;
   options.tolerance = {args.rel, args.abs};
-  for (const std::string& o : args.overrides) options.overrides.push_back(parse_tolerance_override(o));
+  for (const std::string& o : args.overrides)
+    options.overrides.push_back(parse_tolerance_override(o));
   for (const std::string& pattern : args.ignore) options.ignore.push_back(pattern);
 
   const CheckResult result =
@@ -32,8 +33,8 @@ int run_check(const CheckArgs& args) {
     std::cout << "note: new key not in the baseline: " << key << "\n";
   }
   for (const KeyDifference& d : result.differences) {
-    std::cout << "MOVED " << d.key << ": baseline " << d.baseline << ", report " << d.report
-              << " (" << d.reason << ")\n";
+    std::cout << "MOVED " << d.key << ": baseline " << d.baseline << ", report " << d.report << " ("
+              << d.reason << ")\n";
   }
   std::cout << "rall check: " << result.keys_compared << " keys compared, "
             << result.differences.size() << " moved";

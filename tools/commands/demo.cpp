@@ -27,8 +27,8 @@ int run_demo(const DemoArgs& args) {
   metrics::write_trajectory(out / "est.txt", loop.est, metrics::TrajectoryFormat::kRall);
   metrics::write_covariances(out / "cov.txt", loop.covariances);
 
-  nlohmann::json report =
-      metrics::evaluate_trajectory(loop.gt, loop.est, loop.covariances, metrics::EvaluationOptions{});
+  nlohmann::json report = metrics::evaluate_trajectory(loop.gt, loop.est, loop.covariances,
+                                                       metrics::EvaluationOptions{});
   report["example"] = {{"kind", "generated loop, dead-reckoned odometry with known drift"},
                        {"laps", config.laps},
                        {"block_x_m", config.block_x_m},

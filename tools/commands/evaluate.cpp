@@ -23,7 +23,7 @@ TrajectoryFormat resolve_format(const std::string& requested, const std::string&
 
 int run_evaluate(const EvaluateArgs& args) {
   const TrajectoryFormat est_format = resolve_format(args.format, args.est);
-  const std::string gt_requested = !args.gt_format.empty()                   ? args.gt_format
+  const std::string gt_requested = !args.gt_format.empty()                    ? args.gt_format
                                    : est_format == TrajectoryFormat::kRallRel ? std::string()
                                                                               : args.format;
   const TrajectoryFormat gt_format = resolve_format(gt_requested, args.gt);
@@ -37,8 +37,8 @@ int run_evaluate(const EvaluateArgs& args) {
           : metrics::read_trajectory(args.est, est_format);
 
   if (gt.size() != est.size()) {
-    const std::string note = "GT has " + std::to_string(gt.size()) + " poses, estimate " +
-                             std::to_string(est.size());
+    const std::string note =
+        "GT has " + std::to_string(gt.size()) + " poses, estimate " + std::to_string(est.size());
     if (args.strict) throw std::invalid_argument(note + " (--strict)");
     std::cerr << "rall evaluate: " << note << "; evaluating the common prefix of "
               << metrics::common_length(gt, est) << "\n";
@@ -54,8 +54,8 @@ int run_evaluate(const EvaluateArgs& args) {
                                " covariances for " +
                                std::to_string(metrics::common_length(gt, est)) + " poses";
       if (args.strict) throw std::invalid_argument(note + " (--strict)");
-      std::cerr << "rall evaluate: " << note << "; NEES uses the first "
-                << covariances->size() << "\n";
+      std::cerr << "rall evaluate: " << note << "; NEES uses the first " << covariances->size()
+                << "\n";
     }
   }
 

@@ -20,12 +20,11 @@ void print_summary(std::ostream& out, const nlohmann::json& r) {
   out << "frames " << r.value("frames", 0) << ", GT path " << num(r, "length_m", "%.1f") << " m\n";
   const auto& ate = r["ate"];
   out << "ATE (align " << ate.value("align", "?") << "): trans RMSE " << num(ate, "trans_rmse_m")
-      << " m, median " << num(ate, "trans_median_m") << " m; rot RMSE "
-      << num(ate, "rot_rmse_deg") << " deg, median " << num(ate, "rot_median_deg") << " deg\n";
+      << " m, median " << num(ate, "trans_median_m") << " m; rot RMSE " << num(ate, "rot_rmse_deg")
+      << " deg, median " << num(ate, "rot_median_deg") << " deg\n";
   const auto& kitti = r["kitti"];
-  out << "KITTI drift: " << num(kitti, "trans_pct") << " %, "
-      << num(kitti, "rot_deg_per_100m") << " deg/100m over " << kitti.value("segments", 0)
-      << " segments\n";
+  out << "KITTI drift: " << num(kitti, "trans_pct") << " %, " << num(kitti, "rot_deg_per_100m")
+      << " deg/100m over " << kitti.value("segments", 0) << " segments\n";
   const auto& rpg = r["rpg"];
   out << "RPG relative (" << rpg.value("align", "?") << " scale " << num(rpg, "scale", "%.4f")
       << "): trans " << num(rpg, "trans_pct_mean") << " % mean, " << num(rpg, "trans_pct_median")

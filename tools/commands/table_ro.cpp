@@ -18,9 +18,9 @@ namespace fs = std::filesystem;
 namespace {
 
 nlohmann::json load_paper_values(const std::string& requested, std::vector<fs::path>& inputs) {
-  const fs::path path =
-      requested.empty() ? fs::path(RALL_SOURCE_DIR) / "results" / "paper_values.json"
-                        : fs::path(requested);
+  const fs::path path = requested.empty()
+                            ? fs::path(RALL_SOURCE_DIR) / "results" / "paper_values.json"
+                            : fs::path(requested);
   if (!fs::exists(path)) {
     if (!requested.empty()) throw std::runtime_error("paper values not found: " + path.string());
     std::cerr << "rall table ro: no paper_values.json at " << path
@@ -47,7 +47,8 @@ int run_table_ro(const TableRoArgs& args) {
   nlohmann::json table = build_ro_table(options);
 
   std::vector<fs::path> inputs;
-  for (const auto& rel : table["inputs"]) inputs.push_back(options.release_root / rel.get<std::string>());
+  for (const auto& rel : table["inputs"])
+    inputs.push_back(options.release_root / rel.get<std::string>());
   const nlohmann::json paper = load_paper_values(args.paper, inputs);
   table["provenance"] = make_provenance(inputs, "none");
   table.erase("inputs");

@@ -8,7 +8,9 @@ FeatureHeadImpl::FeatureHeadImpl() {
                                           InstanceNorm2d(InstanceNorm2dOptions(1)), ReLU()));
 }
 
-torch::Tensor FeatureHeadImpl::forward(const torch::Tensor& x) { return net->forward(x); }
+torch::Tensor FeatureHeadImpl::forward(const torch::Tensor& x) {
+  return net->forward(x);
+}
 
 EmbeddingNetImpl::EmbeddingNetImpl(bool use_mask_) : use_mask(use_mask_) {
   if (use_mask) {

@@ -12,7 +12,8 @@ OffsetGrid offset_grid_of(const ModelConfig& c) {
   return make_offset_grid(c.offset_range_m, c.offset_range_deg * M_PI / 180.0, c.offset_steps);
 }
 
-RallNetImpl::RallNetImpl(const ModelConfig& config_) : config(config_), grid(offset_grid_of(config_)) {
+RallNetImpl::RallNetImpl(const ModelConfig& config_)
+    : config(config_), grid(offset_grid_of(config_)) {
   validate(config);
   embedding = register_module("embedding", EmbeddingNet(config.use_mask_net));
   if (config.use_patch_net) {

@@ -6,14 +6,15 @@ namespace F = torch::nn::functional;
 
 DoubleConvImpl::DoubleConvImpl(int64_t in, int64_t mid, int64_t out) {
   using namespace torch::nn;
-  net = register_module(
-      "net", Sequential(Conv2d(Conv2dOptions(in, mid, 3).padding(1)),
-                        InstanceNorm2d(InstanceNorm2dOptions(mid)), ReLU(),
-                        Conv2d(Conv2dOptions(mid, out, 3).padding(1)),
-                        InstanceNorm2d(InstanceNorm2dOptions(out)), ReLU()));
+  net = register_module("net", Sequential(Conv2d(Conv2dOptions(in, mid, 3).padding(1)),
+                                          InstanceNorm2d(InstanceNorm2dOptions(mid)), ReLU(),
+                                          Conv2d(Conv2dOptions(mid, out, 3).padding(1)),
+                                          InstanceNorm2d(InstanceNorm2dOptions(out)), ReLU()));
 }
 
-torch::Tensor DoubleConvImpl::forward(const torch::Tensor& x) { return net->forward(x); }
+torch::Tensor DoubleConvImpl::forward(const torch::Tensor& x) {
+  return net->forward(x);
+}
 
 UNetImpl::UNetImpl() {
   conv_down_1 = register_module("conv_down_1", DoubleConv(1, 8, 8));
@@ -29,13 +30,16 @@ UNetImpl::UNetImpl() {
 
 namespace {
 
-torch::Tensor pool(const torch::Tensor& x) { return F::max_pool2d(x, F::MaxPool2dFuncOptions(2)); }
+torch::Tensor pool(const torch::Tensor& x) {
+  return F::max_pool2d(x, F::MaxPool2dFuncOptions(2));
+}
 
 // Nearest x2 upsampling of the coarser level, joined after the skip connection: the official
 // weights need [skip, upsampled] (the other order misses the golden outputs by ~1).
 torch::Tensor up_and_join(const torch::Tensor& coarse, const torch::Tensor& skip) {
-  const torch::Tensor up = F::interpolate(
-      coarse, F::InterpolateFuncOptions().scale_factor(std::vector<double>{2.0, 2.0}).mode(torch::kNearest));
+  const torch::Tensor up = F::interpolate(coarse, F::InterpolateFuncOptions()
+                                                      .scale_factor(std::vector<double>{2.0, 2.0})
+                                                      .mode(torch::kNearest));
   return torch::cat({skip, up}, 1);
 }
 

@@ -54,7 +54,8 @@ void load_module_state(torch::nn::Module& module, const SafetensorsFile& file,
     const std::string key = prefix + name;
     const auto it = file.tensors.find(key);
     if (it == file.tensors.end()) {
-      problems += "\n  missing tensor " + key + " (model shape " + shape_string(sizes_of(target)) + ")";
+      problems +=
+          "\n  missing tensor " + key + " (model shape " + shape_string(sizes_of(target)) + ")";
       continue;
     }
     used.insert(key);

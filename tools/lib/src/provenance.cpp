@@ -87,7 +87,9 @@ void set_command_line(int argc, char** argv) {
   g_command_line = line;
 }
 
-std::string command_line() { return g_command_line; }
+std::string command_line() {
+  return g_command_line;
+}
 
 nlohmann::json make_provenance(const std::vector<std::filesystem::path>& inputs,
                                const std::string& radar_source) {

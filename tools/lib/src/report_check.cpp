@@ -83,8 +83,7 @@ struct Comparer {
 
 }  // namespace
 
-CheckResult compare_reports(const json& baseline, const json& report,
-                            const CheckOptions& options) {
+CheckResult compare_reports(const json& baseline, const json& report, const CheckOptions& options) {
   Comparer comparer{options, {}};
   comparer.compare("", baseline, report);
   return comparer.result;

@@ -117,8 +117,7 @@ std::string number_or_dash(const json& j, const char* key, int decimals = 2) {
 
 }  // namespace
 
-std::string render_ro_markdown(const json& table, const json& paper_values,
-                               double flag_threshold) {
+std::string render_ro_markdown(const json& table, const json& paper_values, double flag_threshold) {
   const bool with_paper = paper_values.is_object() && paper_values.contains("global_trajectory");
   std::ostringstream md;
   md << "# Radar odometry alone (\"Our RO\"): regenerated from the release's data\n\n"
@@ -151,8 +150,8 @@ std::string render_ro_markdown(const json& table, const json& paper_values,
         md << " (" << fixed(p) << ")";
         const double ours = ate.at(key).get<double>();
         if (std::abs(ours - p) > flag_threshold) {
-          flags += (flags.empty() ? "" : ", ") + std::string(label) + " " +
-                   (ours > p ? "+" : "") + fixed(ours - p);
+          flags += (flags.empty() ? "" : ", ") + std::string(label) + " " + (ours > p ? "+" : "") +
+                   fixed(ours - p);
         }
       }
     }

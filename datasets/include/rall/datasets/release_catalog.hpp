@@ -10,18 +10,18 @@
 namespace rall::datasets {
 
 struct ReleaseMap {
-  std::string image;                    // file name under maps/
+  std::string image;                      // file name under maps/
   std::array<double, 4> convention_abcd;  // the release's [a, b, c, d]
 };
 
 struct ReleaseSequence {
-  std::string name;        // the paper's name, e.g. "Oxford-02"
-  std::string group;       // "RobotCar" or "MulRan"
-  std::string gt;          // relative to the release root
-  std::string odom;        // relative steps dx dy dtheta
-  std::string odom_pose;   // the release's dead-reckoning trajectory
+  std::string name;       // the paper's name, e.g. "Oxford-02"
+  std::string group;      // "RobotCar" or "MulRan"
+  std::string gt;         // relative to the release root
+  std::string odom;       // relative steps dx dy dtheta
+  std::string odom_pose;  // the release's dead-reckoning trajectory
   ReleaseMap map;
-  bool training_only;      // Oxford-01: mapping and training, never a test
+  bool training_only;  // Oxford-01: mapping and training, never a test
 };
 
 const std::vector<ReleaseSequence>& release_sequences();

@@ -20,8 +20,8 @@ struct Trajectory {
 
 // Planar helpers shared by every metric.
 Pose3 pose_from_xytheta(double x, double y, double theta_rad);
-double yaw_of(const Pose3& pose);            // rotation about z, in (-pi, pi]
-double wrap_angle(double rad);               // to (-pi, pi]
+double yaw_of(const Pose3& pose);                 // rotation about z, in (-pi, pi]
+double wrap_angle(double rad);                    // to (-pi, pi]
 double rotation_angle(const Eigen::Matrix3d& r);  // geodesic angle, [0, pi]
 
 // inv(inv(A_i) A_j) * inv(B_i) B_j with general 4x4 inverses, as NumPy-based tools compute it.

@@ -12,11 +12,11 @@
 namespace rall::core::nn {
 
 struct OffsetDistribution {
-  torch::Tensor log_volume;            // (N, nx, ny, ntheta), log V
-  torch::Tensor p_x, p_y, p_theta;     // marginals (N, nx), (N, ny), (N, ntheta)
+  torch::Tensor log_volume;         // (N, nx, ny, ntheta), log V
+  torch::Tensor p_x, p_y, p_theta;  // marginals (N, nx), (N, ny), (N, ntheta)
   torch::Tensor log_p_x, log_p_y, log_p_theta;
-  torch::Tensor mean;                  // (N, 3): dx [m], dy [m], dtheta [rad]
-  torch::Tensor variance;              // (N, 3): m^2, m^2, rad^2
+  torch::Tensor mean;      // (N, 3): dx [m], dy [m], dtheta [rad]
+  torch::Tensor variance;  // (N, 3): m^2, m^2, rad^2
 };
 
 OffsetDistribution distribution_from_differences(const torch::Tensor& differences,

@@ -30,7 +30,7 @@ struct RallNetImpl : torch::nn::Module {
   OffsetGrid grid;
   bool fast_cost_volume = true;
   EmbeddingNet embedding{nullptr};
-  PatchNet patch_net{nullptr};          // when config.use_patch_net
+  PatchNet patch_net{nullptr};             // when config.use_patch_net
   WholeImageNet whole_image_net{nullptr};  // otherwise
 };
 TORCH_MODULE(RallNet);

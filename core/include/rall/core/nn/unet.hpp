@@ -18,8 +18,8 @@ struct UNetImpl : torch::nn::Module {
   UNetImpl();
   // (N, 1, H, W) -> (N, 8, H, W); H and W divisible by 16.
   torch::Tensor forward(const torch::Tensor& x);
-  DoubleConv conv_down_1{nullptr}, conv_down_2{nullptr}, conv_down_3{nullptr},
-      conv_down_4{nullptr}, conv_down_5{nullptr};
+  DoubleConv conv_down_1{nullptr}, conv_down_2{nullptr}, conv_down_3{nullptr}, conv_down_4{nullptr},
+      conv_down_5{nullptr};
   DoubleConv conv_up_5{nullptr}, conv_up_4{nullptr}, conv_up_3{nullptr}, conv_up_2{nullptr};
 };
 TORCH_MODULE(UNet);

@@ -12,8 +12,8 @@ struct ExampleLoopConfig {
   double block_x_m = 420.0, block_y_m = 260.0, corner_radius_m = 25.0;
   int laps = 2;
   double speed_m_per_s = 6.0, rate_hz = 4.0;
-  double odom_scale_error = 0.015;             // odometry reports 1.5 % too much travel
-  double odom_yaw_bias_deg_per_frame = 0.01;   // and turns slightly left every frame
+  double odom_scale_error = 0.015;            // odometry reports 1.5 % too much travel
+  double odom_yaw_bias_deg_per_frame = 0.01;  // and turns slightly left every frame
   double odom_sigma_m = 0.02, odom_sigma_deg = 0.05;
   unsigned seed = 7;
 };
