@@ -76,21 +76,39 @@ json to_json(const OffsetErrorResult& r) {
           {"theta_mean_abs_deg", r.theta_mean_abs_deg}};
 }
 
+TrajectoryEvaluation evaluate_trajectory_parts(const Trajectory& gt, const Trajectory& est,
+                                               const std::optional<std::vector<Cov3>>& covariances,
+                                               const EvaluationOptions& options) {
+  TrajectoryEvaluation e;
+  e.frames = common_length(gt, est);
+  Trajectory gt_prefix;
+  gt_prefix.poses.assign(gt.poses.begin(),
+                         gt.poses.begin() + static_cast<std::ptrdiff_t>(e.frames));
+  const std::vector<double> dist = path_distances(gt_prefix);
+  e.length_m = dist.empty() ? 0.0 : dist.back();
+  e.ate = ate_errors(gt, est, options.ate_align);
+  e.kitti_segments =
+      kitti_segment_errors(gt, est, options.kitti_lengths_m, options.kitti_step_frames);
+  e.rpg = compute_rpg_relative(gt, est, options.rpg);
+  e.rpe = compute_rpe(gt, est, 1);
+  if (covariances) e.nees = compute_nees(gt, est, *covariances);
+  return e;
+}
+
+json to_json(const TrajectoryEvaluation& e, const EvaluationOptions& options) {
+  json report = {{"frames", e.frames}, {"length_m", e.length_m}};
+  report["ate"] = to_json(summarize_ate(e.ate, options.ate_align));
+  report["kitti"] = to_json(summarize_kitti(e.kitti_segments, options.kitti_lengths_m));
+  report["rpg"] = to_json(e.rpg);
+  report["rpe"] = to_json(e.rpe);
+  if (e.nees) report["nees"] = to_json(*e.nees);
+  return report;
+}
+
 json evaluate_trajectory(const Trajectory& gt, const Trajectory& est,
                          const std::optional<std::vector<Cov3>>& covariances,
                          const EvaluationOptions& options) {
-  const std::size_t n = common_length(gt, est);
-  Trajectory gt_prefix;
-  gt_prefix.poses.assign(gt.poses.begin(), gt.poses.begin() + static_cast<std::ptrdiff_t>(n));
-  const std::vector<double> dist = path_distances(gt_prefix);
-  json report = {{"frames", n}, {"length_m", dist.empty() ? 0.0 : dist.back()}};
-  report["ate"] = to_json(compute_ate(gt, est, options.ate_align));
-  report["kitti"] =
-      to_json(compute_kitti_drift(gt, est, options.kitti_lengths_m, options.kitti_step_frames));
-  report["rpg"] = to_json(compute_rpg_relative(gt, est, options.rpg));
-  report["rpe"] = to_json(compute_rpe(gt, est, 1));
-  if (covariances) report["nees"] = to_json(compute_nees(gt, est, *covariances));
-  return report;
+  return to_json(evaluate_trajectory_parts(gt, est, covariances, options), options);
 }
 
 }  // namespace rall::metrics

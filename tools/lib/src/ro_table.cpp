@@ -28,12 +28,14 @@ SequenceResult evaluate_sequence(const fs::path& root, const datasets::ReleaseSe
   const auto gt = metrics::read_trajectory(root / seq.gt, metrics::TrajectoryFormat::kRall);
   const auto est = metrics::read_trajectory(root / seq.odom_pose, metrics::TrajectoryFormat::kRall);
   SequenceResult r;
-  r.row = metrics::evaluate_trajectory(gt, est, std::nullopt, eval);
+  metrics::TrajectoryEvaluation evaluation =
+      metrics::evaluate_trajectory_parts(gt, est, std::nullopt, eval);
+  r.row = metrics::to_json(evaluation, eval);
   r.row["gt_frames"] = gt.size();
   r.row["est_frames"] = est.size();
   r.row["group"] = seq.group;
-  r.ate = metrics::ate_errors(gt, est, eval.ate_align);
-  r.kitti = metrics::kitti_segment_errors(gt, est, eval.kitti_lengths_m, eval.kitti_step_frames);
+  r.ate = std::move(evaluation.ate);
+  r.kitti = std::move(evaluation.kitti_segments);
   return r;
 }
 

@@ -28,6 +28,23 @@ struct EvaluationOptions {
   RpgOptions rpg;
 };
 
+// Every metric over the common prefix, keeping the per-frame ATE errors and per-segment KITTI
+// errors so callers can pool them across sequences without computing them again.
+struct TrajectoryEvaluation {
+  std::size_t frames = 0;
+  double length_m = 0;
+  AteErrors ate;
+  std::vector<KittiSegmentError> kitti_segments;
+  RpgResult rpg;
+  RpeResult rpe;
+  std::optional<NeesResult> nees;
+};
+
+TrajectoryEvaluation evaluate_trajectory_parts(const Trajectory& gt, const Trajectory& est,
+                                               const std::optional<std::vector<Cov3>>& covariances,
+                                               const EvaluationOptions& options);
+nlohmann::json to_json(const TrajectoryEvaluation& evaluation, const EvaluationOptions& options);
+
 // {"frames", "length_m", "ate", "kitti", "rpg", "rpe"[, "nees"]} over the common prefix.
 nlohmann::json evaluate_trajectory(const Trajectory& gt, const Trajectory& est,
                                    const std::optional<std::vector<Cov3>>& covariances,
