@@ -9,6 +9,12 @@ add_library(rall_datasets STATIC
   src/mulran_global_pose.cpp
   src/polar_to_cartesian.cpp
   src/radar_file.cpp
+  src/radar_texture_stats.cpp
+  src/sim_params.cpp
+  src/sim_world.cpp
+  src/radar_simulator.cpp
+  src/radar_map_alignment.cpp
+  src/pose_file.cpp
 )
 target_include_directories(rall_datasets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rall_datasets PUBLIC rall_core rall_metrics PRIVATE rall_warnings)

@@ -6,6 +6,7 @@ add_library(rall_tools_lib STATIC
   lib/src/report_check.cpp
   lib/src/ro_table.cpp
   lib/src/trajectory_plot.cpp
+  lib/src/sim_vs_real.cpp
 )
 target_include_directories(rall_tools_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib/include)
 target_link_libraries(rall_tools_lib
@@ -16,6 +17,7 @@ target_compile_definitions(rall_tools_lib PRIVATE RALL_VERSION="${PROJECT_VERSIO
 
 add_executable(rall
   main.cpp
+  cli_datasets.cpp
   commands/check.cpp
   commands/demo.cpp
   commands/embed.cpp
@@ -23,6 +25,7 @@ add_executable(rall
   commands/radar_to_cart.cpp
   commands/summary.cpp
   commands/table_ro.cpp
+  commands/sim_compare.cpp
 )
 target_include_directories(rall PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rall PRIVATE rall_tools_lib rall_datasets rall_core_nn CLI11::CLI11 rall_warnings)

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "cli_registry.hpp"
 #include "commands/commands.hpp"
 #include "rall/metrics/input_error.hpp"
 #include "rall/tools/provenance.hpp"
@@ -103,8 +104,12 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
 
+  const auto dataset_commands = register_dataset_commands(app);
+
   CLI11_PARSE(app, argc, argv);
   try {
+    for (const auto& registered : dataset_commands)
+      if (*registered.command) return registered.run();
     if (*evaluate) return run_evaluate(ev);
     if (*table_ro) return run_table_ro(ro);
     if (*check) return run_check(ck);

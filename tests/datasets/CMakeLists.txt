@@ -6,3 +6,4 @@ rall_add_test(test_datasets_radar
   test_radar_malformed.cpp
   test_azimuth_direction_on_maps.cpp
   LIBS rall_datasets)
+

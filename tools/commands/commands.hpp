@@ -1,5 +1,6 @@
 #pragma once
 // The `rall` subcommands as plain functions over parsed arguments (CLI11 stays in main.cpp).
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,5 +47,12 @@ struct RadarToCartArgs {
   double gain = 1.0;       // output = saturate(intensity * gain), for viewing
 };
 int run_radar_to_cart(const RadarToCartArgs& args);
+
+struct SimCompareArgs {
+  std::string data, out = "results", params;
+  uint64_t seed = 1;
+};
+// Exit 4 when a threshold is missed.
+int run_sim_compare(const SimCompareArgs& args);
 
 }  // namespace rall::tools

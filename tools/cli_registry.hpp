@@ -1,0 +1,17 @@
+#pragma once
+// Subcommand groups register themselves with the CLI11 app; main runs the one that was given.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <vector>
+
+namespace rall::tools {
+
+struct RegisteredCommand {
+  CLI::App* command;
+  std::function<int()> run;
+};
+
+// Simulation, datasets, maps and worlds (tools/cli_datasets.cpp).
+std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app);
+
+}  // namespace rall::tools
