@@ -9,6 +9,15 @@ add_library(rall_datasets STATIC
   src/mulran_global_pose.cpp
   src/polar_to_cartesian.cpp
   src/radar_file.cpp
+  src/lidar_cloud_io.cpp
+  src/lidar_map_builder.cpp
+  src/world_generator.cpp
+  src/world_params.cpp
+  src/world_layout.cpp
+  src/world_clutter.cpp
+  src/world_route.cpp
+  src/world_drive.cpp
+  src/world_render.cpp
   src/radar_texture_stats.cpp
   src/sim_params.cpp
   src/sim_world.cpp

@@ -25,6 +25,8 @@ add_executable(rall
   commands/radar_to_cart.cpp
   commands/summary.cpp
   commands/table_ro.cpp
+  commands/map_build.cpp
+  commands/world.cpp
   commands/sim_compare.cpp
 )
 target_include_directories(rall PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

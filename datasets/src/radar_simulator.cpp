@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <vector>
 
@@ -85,25 +87,52 @@ void add_range_sidelobes(cv::Mat& power, double gain, double decay_per_bin) {
     acc = 0.0f;
     for (int j = power.cols - 1; j >= 0; --j)
       bwd[j] = acc = static_cast<float>(acc * decay_per_bin) + p[j];
-    for (int j = 0; j < power.cols; ++j) p[j] += static_cast<float>(gain * (fwd[j] + bwd[j] - 2 * p[j]));
+    for (int j = 0; j < power.cols; ++j)
+      p[j] += static_cast<float>(gain * std::max(0.0f, fwd[j] + bwd[j] - 2 * p[j]));
   }
 }
 
 // The beam's flat sidelobe pedestal: the mean over +-halfwidth azimuths, circularly.
 void add_azimuth_pedestal(cv::Mat& power, double gain, int halfwidth) {
   if (halfwidth <= 0 || gain <= 0.0) return;
-  const int n = power.rows;
-  cv::Mat sum = cv::Mat::zeros(1, power.cols, CV_32F);
-  for (int k = -halfwidth; k <= halfwidth; ++k) sum += power.row(((k % n) + n) % n);
+  const int n = power.rows, bins = power.cols;
+  // Prefix sums in double over the rows repeated three times: a running float sum would drift
+  // below zero next to strong returns.
+  std::vector<double> prefix(static_cast<std::size_t>(3 * n + 1) * bins, 0.0);
+  for (int r = 0; r < 3 * n; ++r) {
+    const float* row = power.ptr<float>(r % n);
+    const double* prev = &prefix[static_cast<std::size_t>(r) * bins];
+    double* next = &prefix[static_cast<std::size_t>(r + 1) * bins];
+    for (int j = 0; j < bins; ++j) next[j] = prev[j] + row[j];
+  }
+  const double scale = gain / (2 * halfwidth + 1);
   cv::Mat pedestal(power.size(), CV_32F);
   for (int a = 0; a < n; ++a) {
-    pedestal.row(a) = sum * static_cast<float>(gain / (2 * halfwidth + 1));
-    sum += power.row((a + halfwidth + 1) % n) - power.row(((a - halfwidth) % n + n) % n);
+    const double* hi = &prefix[static_cast<std::size_t>(n + a + halfwidth + 1) * bins];
+    const double* lo = &prefix[static_cast<std::size_t>(n + a - halfwidth) * bins];
+    float* out = pedestal.ptr<float>(a);
+    for (int j = 0; j < bins; ++j) out[j] = static_cast<float>(scale * (hi[j] - lo[j]));
   }
   power += pedestal;
 }
 
 int floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+double kernel_power(int ksize, double sigma) {
+  const cv::Mat k = cv::getGaussianKernel(ksize, sigma, CV_64F);
+  return k.dot(k);
+}
+
+// The beam acts on the complex field too, so speckle and noise correlate across azimuths.
+void blur_azimuth_circularly(cv::Mat& field, double sigma_azimuths) {
+  if (sigma_azimuths <= 0.0) return;
+  const int reach = static_cast<int>(std::ceil(3.0 * sigma_azimuths));
+  cv::Mat padded;
+  cv::copyMakeBorder(field, padded, reach, reach, 0, 0, cv::BORDER_WRAP);
+  cv::GaussianBlur(padded, padded, cv::Size(1, 2 * reach + 1), 0, sigma_azimuths,
+                   cv::BORDER_CONSTANT);
+  padded.rowRange(reach, reach + field.rows).copyTo(field);
+}
 
 uint8_t quantise(double counts, int saturation) {
   const double n = std::floor(counts);
@@ -174,6 +203,7 @@ PolarScan RadarSimulator::render(int frame, const core::Pose2& pose, double t_s,
     const double azimuth = scan.azimuths_rad[0] + k * d_sub;
     const double body_angle = sign * azimuth;
     const RayGeometry g = ray_geometry(info, pose, body_angle);
+    const double ray_world_angle = pose.theta + body_angle;
     std::vector<std::pair<double, double>> car_spans;
     for (const CarBox& car : cars) {
       double r_in, r_out;
@@ -195,7 +225,13 @@ PolarScan RadarSimulator::render(int frame, const core::Pose2& pose, double t_s,
         reflect = p.car_reflectivity;
         tau = tau_car;
       } else if (material == kStructure) {
-        reflect = p.structure_reflectivity;
+        double facing = 1.0, normal = 0.0;
+        if (world_.surface_normal(col, row, &normal)) {
+          const double c = std::abs(std::cos(ray_world_angle - normal));
+          facing = p.incidence_floor + (1.0 - p.incidence_floor) * std::pow(c, p.incidence_exponent);
+        }
+        reflect = p.structure_reflectivity * facing *
+                  std::pow(10.0, 0.1 * p.facet_sigma_db * world_.facet_normal_draw(col, row));
         tau = tau_structure;
       } else if (material == kVegetation) {
         reflect = p.vegetation_reflectivity;
@@ -209,7 +245,7 @@ PolarScan RadarSimulator::render(int frame, const core::Pose2& pose, double t_s,
     const int S = p.subrays_per_azimuth;
     for (int a_raw = floor_div(k - reach, S); a_raw * S <= k + reach; ++a_raw) {
       const int w = k - a_raw * S;
-      if (w < -reach) continue;
+      if (w > reach) continue;
       const float weight = static_cast<float>(beam[w + reach]);
       float* out = power.ptr<float>(((a_raw % n_az) + n_az) % n_az);
       for (const Deposit& d : deposits)
@@ -232,6 +268,17 @@ PolarScan RadarSimulator::render(int frame, const core::Pose2& pose, double t_s,
     for (int j = 0; j + shift < bins; ++j) row[j + shift] += static_cast<float>(ghost * copy[j]);
   }
 
+  // Radial streaks behind strong returns and random interference, speckled like the rest.
+  const double streak_threshold = db_to_power(p.streak_threshold_db);
+  for (int a = 0; a < n_az; ++a) {
+    double peak = 0.0;
+    cv::minMaxLoc(power.row(a), nullptr, &peak);
+    double raise = peak > streak_threshold ? db_to_power(p.streak_db) * peak : 0.0;
+    if (rng.uniform() < p.interference_streak_prob)
+      raise += db_to_power(p.interference_streak_db) * rng.exponential();
+    if (raise > 0.0) power.row(a) += raise;
+  }
+
   // Speckle and thermal noise as one complex field, then the range PSF.
   const double noise = db_to_power(p.noise_floor_db);
   cv::Mat re(n_az, bins, CV_32F), im(n_az, bins, CV_32F);
@@ -251,22 +298,26 @@ PolarScan RadarSimulator::render(int frame, const core::Pose2& pose, double t_s,
   }
   const double sigma_bins = p.range_psf_sigma_m / res_b;
   const int ksize = 2 * static_cast<int>(std::ceil(3.0 * sigma_bins)) + 1;
-  cv::GaussianBlur(re, re, cv::Size(ksize, 1), sigma_bins, 0, cv::BORDER_REFLECT);
-  cv::GaussianBlur(im, im, cv::Size(ksize, 1), sigma_bins, 0, cv::BORDER_REFLECT);
-  cv::Mat received = re.mul(re) + im.mul(im);
-
-  add_range_sidelobes(received, db_to_power(p.range_sidelobe_db),
-                      std::exp(-res_b / p.range_sidelobe_decay_m));
-  const double streak_threshold = db_to_power(p.streak_threshold_db);
-  for (int a = 0; a < n_az; ++a) {
-    double peak = 0.0;
-    cv::minMaxLoc(received.row(a), nullptr, &peak);
-    double raise = peak > streak_threshold ? db_to_power(p.streak_db) * peak : 0.0;
-    if (rng.uniform() < p.interference_streak_prob)
-      raise += db_to_power(p.interference_streak_db) * rng.exponential();
-    if (raise > 0.0) received.row(a) += raise;
+  const double sigma_az = p.azimuth_psf_sigma_deg * M_PI / 180.0 / d_az;
+  for (cv::Mat* field : {&re, &im}) {
+    cv::GaussianBlur(*field, *field, cv::Size(ksize, 1), sigma_bins, 0, cv::BORDER_REFLECT);
+    blur_azimuth_circularly(*field, sigma_az);
   }
+  // Normalised to keep the power of diffuse returns and noise (sum of squared weights 1).
+  const double kept = kernel_power(ksize, sigma_bins) *
+                      (sigma_az > 0.0 ? kernel_power(2 * static_cast<int>(std::ceil(3.0 * sigma_az)) + 1, sigma_az) : 1.0);
+  cv::Mat received = (re.mul(re) + im.mul(im)) / kept;
 
+  // The sidelobe kernel sums to range_sidelobe_db (its two tails together), whatever the decay.
+  const double decay = std::exp(-res_b / p.range_sidelobe_decay_m);
+  add_range_sidelobes(received, 0.5 * db_to_power(p.range_sidelobe_db) * (1.0 - decay), decay);
+  if (std::getenv("RALL_SIM_DEBUG")) {
+    double a, b, c, d;
+    cv::minMaxLoc(power, &a, &b);
+    cv::minMaxLoc(received, &c, &d);
+    std::fprintf(stderr, "sim debug: power %g..%g received %g..%g nan %d\n", a, b, c, d,
+                 cv::countNonZero(received != received));
+  }
   const double gain = std::pow(10.0, p.gain_db / 20.0);
   scan.intensities = cv::Mat(n_az, bins, CV_8UC1);
   for (int a = 0; a < n_az; ++a) {

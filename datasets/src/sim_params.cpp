@@ -24,6 +24,7 @@ const std::vector<Field>& fields() {
       {"azimuth_sidelobe_db", &P::azimuth_sidelobe_db},
       {"azimuth_sidelobe_halfwidth_deg", &P::azimuth_sidelobe_halfwidth_deg},
       {"range_psf_sigma_m", &P::range_psf_sigma_m},
+      {"azimuth_psf_sigma_deg", &P::azimuth_psf_sigma_deg},
       {"range_sidelobe_db", &P::range_sidelobe_db},
       {"range_sidelobe_decay_m", &P::range_sidelobe_decay_m},
       {"streak_threshold_db", &P::streak_threshold_db},
@@ -34,6 +35,9 @@ const std::vector<Field>& fields() {
       {"attenuation_exponent", &P::attenuation_exponent},
       {"structure_reflectivity", &P::structure_reflectivity},
       {"structure_transmission", &P::structure_transmission},
+      {"facet_sigma_db", &P::facet_sigma_db},
+      {"incidence_exponent", &P::incidence_exponent},
+      {"incidence_floor", &P::incidence_floor},
       {"vegetation_reflectivity", &P::vegetation_reflectivity},
       {"vegetation_transmission", &P::vegetation_transmission},
       {"car_reflectivity", &P::car_reflectivity},
@@ -82,6 +86,7 @@ void validate(const RadarSimParams& p) {
   };
   positive("beam_width_deg", p.beam_width_deg);
   positive("range_psf_sigma_m", p.range_psf_sigma_m);
+  if (p.azimuth_psf_sigma_deg < 0.0) fail("azimuth_psf_sigma_deg", "must be >= 0");
   positive("range_sidelobe_decay_m", p.range_sidelobe_decay_m);
   positive("attenuation_ref_m", p.attenuation_ref_m);
   positive("speckle_looks", p.speckle_looks);
@@ -90,6 +95,9 @@ void validate(const RadarSimParams& p) {
   fraction("vegetation_transmission", p.vegetation_transmission);
   fraction("car_transmission", p.car_transmission);
   fraction("vegetation_fill", p.vegetation_fill);
+  fraction("incidence_floor", p.incidence_floor);
+  if (p.facet_sigma_db < 0.0) fail("facet_sigma_db", "must be >= 0");
+  if (p.incidence_exponent < 0.0) fail("incidence_exponent", "must be >= 0");
   fraction("interference_streak_prob", p.interference_streak_prob);
   if (p.subrays_per_azimuth < 1 || p.subrays_per_azimuth > 32)
     fail("subrays_per_azimuth", "must lie in [1, 32]");

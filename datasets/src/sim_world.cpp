@@ -14,6 +14,7 @@ namespace {
 
 constexpr uint64_t kWorldStream = 1;
 constexpr uint64_t kTrafficStream = 2;
+constexpr uint64_t kFacetStream = 3;
 constexpr double kRoadClearanceM = 3.5;  // added things keep this far from the route
 constexpr double kEditSpacingM = 10.0;   // edits are drawn per 10 m of route
 
@@ -73,6 +74,7 @@ SimWorld::SimWorld(const cv::Mat& map, const core::MapInfo& info,
   materials_.setTo(kStructure, map > 0);
   if (!vegetation.empty()) materials_.setTo(kVegetation, (map > 0) & (vegetation > 0));
   edit_world(params, seed);
+  facet_seed_ = stream_seed(seed, kFacetStream, 0);
 
   SimRandom rng(stream_seed(seed, kTrafficStream, 0));
   const int cars = rng.poisson(params.traffic_per_km * route_.length_m() / 1000.0);
@@ -139,6 +141,32 @@ void SimWorld::edit_world(const RadarSimParams& p, uint64_t seed) {
       ++edits_.vegetation_clumps;
     }
   }
+}
+
+double SimWorld::facet_normal_draw(int col, int row) const {
+  uint64_t state = facet_seed_ ^ (static_cast<uint64_t>(static_cast<uint32_t>(row)) << 32 |
+                                  static_cast<uint32_t>(col));
+  const double u1 = (static_cast<double>(splitmix64(state) >> 11) + 0.5) * 0x1.0p-53;
+  const double u2 = static_cast<double>(splitmix64(state) >> 11) * 0x1.0p-53;
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+bool SimWorld::surface_normal(int col, int row, double* angle_rad) const {
+  // Sobel-like weights over 5 x 5: the direction in which structure thins out is the normal.
+  double gc = 0.0, gr = 0.0;
+  for (int dr = -2; dr <= 2; ++dr)
+    for (int dc = -2; dc <= 2; ++dc) {
+      const int r = row + dr, c = col + dc;
+      if (r < 0 || c < 0 || r >= materials_.rows || c >= materials_.cols) continue;
+      if (materials_.at<uint8_t>(r, c) != kStructure) continue;
+      gc += dc;
+      gr += dr;
+    }
+  if (gc * gc + gr * gr < 1.0) return false;
+  // Columns grow towards world -y and rows towards world -x; the normal points away from the
+  // structure's mass.
+  *angle_rad = std::atan2(gc, gr);
+  return true;
 }
 
 std::vector<CarBox> SimWorld::cars_at(double t_s, double x, double y, double radius_m) const {

@@ -7,3 +7,5 @@ rall_add_test(test_datasets_radar
   test_azimuth_direction_on_maps.cpp
   LIBS rall_datasets)
 
+rall_add_test(test_datasets_lidar_map test_lidar_map_builder.cpp LIBS rall_datasets)
+rall_add_test(test_datasets_world test_world_generator.cpp LIBS rall_datasets)

@@ -14,7 +14,8 @@ struct RadarSimParams {
   double azimuth_sidelobe_db = -28.0;
   double azimuth_sidelobe_halfwidth_deg = 8.0;
   // Range response: Gaussian amplitude PSF and exponentially decaying power sidelobes.
-  double range_psf_sigma_m = 0.09;
+  double range_psf_sigma_m = 0.30;     // amplitude PSF of the complex field, in range
+  double azimuth_psf_sigma_deg = 1.1;  // and across azimuths
   double range_sidelobe_db = -30.0;
   double range_sidelobe_decay_m = 1.5;
   // Radial streaks: a ray whose strongest return exceeds streak_threshold_db (power, re the
@@ -28,6 +29,9 @@ struct RadarSimParams {
   double attenuation_exponent = 2.0;
   double structure_reflectivity = 1.0;
   double structure_transmission = 0.35;  // power passing one map cell of structure
+  double facet_sigma_db = 8.0;           // cell-to-cell spread of structure reflectivity
+  double incidence_exponent = 2.0;       // reflectivity * |cos(incidence)|^exponent on edges
+  double incidence_floor = 0.05;         // diffuse share that no angle removes
   double vegetation_reflectivity = 0.12;
   double vegetation_transmission = 0.85;
   double car_reflectivity = 3.0;

@@ -47,6 +47,13 @@ class SimWorld {
            const RadarSimParams& params, uint64_t seed, const cv::Mat& vegetation = {});
 
   const cv::Mat& materials() const { return materials_; }  // CV_8UC1 of Material
+  // Per cell, fixed for the world and computed on demand (a raster of them would cost hundreds
+  // of MB on the Oxford map): the facet's reflectivity gain, a standard normal draw hashed
+  // from (seed, cell) (a wall is not equally bright everywhere), and the structure's surface
+  // normal in the world frame from the gradient of the surrounding 5 x 5 cells (false where
+  // the neighbourhood is uniform and no edge orients it).
+  double facet_normal_draw(int col, int row) const;
+  bool surface_normal(int col, int row, double* angle_rad) const;
   const core::MapInfo& info() const { return info_; }
   const WorldEdits& edits() const { return edits_; }
   // Moving cars at time t_s (seconds from the first frame) within radius_m of (x, y).
@@ -59,6 +66,7 @@ class SimWorld {
   void edit_world(const RadarSimParams& params, uint64_t seed);
 
   cv::Mat materials_;
+  uint64_t facet_seed_ = 0;
   core::MapInfo info_;
   Route route_;
   std::vector<Traffic> traffic_;
