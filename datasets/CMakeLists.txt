@@ -24,6 +24,10 @@ add_library(rall_datasets STATIC
   src/radar_simulator.cpp
   src/radar_map_alignment.cpp
   src/pose_file.cpp
+  src/sequence_json.cpp
+  src/sequence.cpp
+  src/simulated_sequence.cpp
+  src/named_sequences.cpp
 )
 target_include_directories(rall_datasets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rall_datasets PUBLIC rall_core rall_metrics PRIVATE rall_warnings)

@@ -1,9 +1,11 @@
-// CLI11 wiring of the dataset-side subcommands: sim compare, map build, world.
+// CLI11 wiring of the dataset-side subcommands: sim compare, map build, world, simulate,
+// dataset build and dataset info.
 #include <memory>
 
 #include "cli_registry.hpp"
 #include "commands/commands.hpp"
 #include "commands/map_build.hpp"
+#include "commands/simulate.hpp"
 #include "commands/world.hpp"
 
 namespace rall::tools {
@@ -72,6 +74,52 @@ std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app) {
   world->add_option("--seed", wa->seed, "Seed (overrides the params')");
   world->add_option("--frames", wa->frames, "Frames at 4 Hz (overrides the params')");
   out.push_back({world, [wa] { return run_world(*wa); }});
+
+  auto sa = std::make_shared<SimulateArgs>();
+  auto* simulate = app.add_subcommand(
+      "simulate", "Render radar along GT poses on a map, written in the RobotCar or MulRan layout");
+  simulate->add_option("--map", sa->map, "map.json")->required()->check(CLI::ExistingFile);
+  simulate->add_option("--poses", sa->poses, "GT route, 'x y theta' per frame in the map frame")
+      ->required()
+      ->check(CLI::ExistingFile);
+  simulate->add_option("--odometry", sa->odometry, "Odometry steps 'dx dy dtheta' (release)")
+      ->check(CLI::ExistingFile);
+  simulate->add_option("--sensor", sa->sensor, "cts350x | cir204h")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"cts350x", "cir204h"}));
+  simulate->add_option("--frames", sa->frames, "A:B, half-open (default: all)");
+  simulate->add_option("--seed", sa->seed, "Simulator seed")->capture_default_str();
+  simulate->add_option("--layout", sa->layout, "robotcar | mulran")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"robotcar", "mulran"}));
+  simulate->add_option("--params", sa->params, "Simulator parameters JSON")
+      ->check(CLI::ExistingFile);
+  simulate->add_option("--name", sa->name, "Sequence name (default: the folder's)");
+  simulate->add_option("--threads", sa->threads, "Render threads")->capture_default_str();
+  simulate->add_option("--out", sa->out, "Output sequence folder")->required();
+  out.push_back({simulate, [sa] { return run_simulate(*sa); }});
+
+  auto* dataset = app.add_subcommand("dataset", "Named benchmark sequences and sequence folders");
+  dataset->require_subcommand(1);
+  auto db = std::make_shared<DatasetBuildArgs>();
+  auto* dbuild = dataset->add_subcommand(
+      "build", "Materialise a named simulated sequence (oxford-sim-01..06, dcc-sim-01..03, ...)");
+  dbuild->add_option("name", db->name, "Sequence name")->required();
+  dbuild->add_option("--data", db->data, "The release folder (rall-official)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  dbuild->add_option("--out", db->out, "Output sequence folder")->required();
+  dbuild->add_option("--frames", db->frames, "A:B, half-open (default: all)");
+  dbuild->add_option("--params", db->params, "Simulator parameters JSON")
+      ->check(CLI::ExistingFile);
+  dbuild->add_option("--threads", db->threads, "Render threads")->capture_default_str();
+  out.push_back({dbuild, [db] { return run_dataset_build(*db); }});
+
+  auto di = std::make_shared<DatasetInfoArgs>();
+  auto* dinfo = dataset->add_subcommand("info", "Summarise a sequence folder (its sequence.json)");
+  dinfo->add_option("dir", di->dir, "Sequence folder")->required()->check(CLI::ExistingDirectory);
+  dinfo->add_flag("--json", di->json, "Print JSON");
+  out.push_back({dinfo, [di] { return run_dataset_info(*di); }});
   return out;
 }
 

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "rall/datasets/sim_params.hpp"
+
 namespace rall::tools {
 
 struct EvaluateArgs {
@@ -52,6 +54,9 @@ struct SimCompareArgs {
   std::string data, out = "results", params;
   uint64_t seed = 1;
 };
+// Simulator parameters from a JSON file ("" gives the defaults); errors name the file.
+datasets::RadarSimParams load_sim_params(const std::string& path);
+
 // Exit 4 when a threshold is missed.
 int run_sim_compare(const SimCompareArgs& args);
 

@@ -25,6 +25,13 @@ constexpr int kRobotCarMetaBytes = 11;
 PolarScan read_robotcar_scan(const std::filesystem::path& png,
                              const RadarSensor& sensor = cts350x());
 
+// Writes a scan in the same layout, atomically: per row the azimuth's timestamp (us; from
+// azimuth_stamps_ns, or stamp_ns for every row when there are none), its encoder count
+// (round(azimuth / 2 pi * encoder_size)), 255 or 0 from `valid` (255 when empty), then the bins.
+// Throws std::invalid_argument when the per-row vectors do not match the rows.
+void write_robotcar_scan(const std::filesystem::path& png, const PolarScan& scan,
+                         int encoder_size = 5600);
+
 struct RobotCarStamp {
   int64_t stamp_us = 0;
   int flag = 0;  // the second column (1 throughout the sample)

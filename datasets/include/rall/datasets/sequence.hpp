@@ -1,0 +1,108 @@
+#pragma once
+// One description of a sequence, real or simulated: DIR/sequence.json, the only thing
+// `rall track`, `rall train` and `rall dataset info` read to find frames, GT, odometry and map.
+//
+//   name, layout (robotcar | mulran | release), sensor (cts350x | cir204h), range_res_m,
+//   azimuth_ccw, map (a map.json, relative to DIR or absolute), gt_file + gt_format,
+//   odom_file + odom_format ("" when there is none), first_frame, num_frames,
+//   radar_source (real | simulated), gt_to_map [x, y, theta] (the GT file's frame in the map:
+//   RobotCar GT is relative only, so this is the absolute start pose; MulRan GT is UTM, so this
+//   places UTM minus utm_origin_m on the map), utm_origin_m [e, n] (MulRan), and for simulated
+//   data sim_seed, sim_params and sim_route (the full GT route in the map frame that the
+//   simulated world was built along, and sim_route_first: the route line of frame 0).
+//
+// gt_format: rall (x y theta per frame, the map frame after gt_to_map), robotcar-radar-odometry
+// (gt/radar_odometry.csv chained from the first scan), mulran-global-pose (global_pose.csv,
+// interpolated at the radar stamps). odom_format: rall-rel (dx dy dtheta, line i moves frame
+// i to i + 1 in frame i's body frame).
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "rall/core/map_info.hpp"
+#include "rall/core/pose2.hpp"
+#include "rall/datasets/radar_scan.hpp"
+
+namespace rall::datasets {
+
+struct SequenceDescription {
+  std::string name;
+  std::string layout = "robotcar";
+  std::string sensor = "cts350x";
+  double range_res_m = 0.0432;
+  bool azimuth_ccw = false;
+  std::string map;
+  std::string gt_file, gt_format;
+  std::string odom_file, odom_format;
+  int first_frame = 0;
+  int num_frames = 0;
+  std::string radar_source = "real";
+  core::Pose2 gt_to_map;
+  std::optional<std::array<double, 2>> utm_origin_m;
+  std::optional<uint64_t> sim_seed;
+  std::optional<nlohmann::json> sim_params;
+  std::string sim_route;
+  int sim_route_first = 0;
+};
+
+nlohmann::json to_json(const SequenceDescription& d);
+// Throws metrics::InputError naming `source` and the key on an unknown or missing key, a wrong
+// type or a value outside its set.
+SequenceDescription sequence_description_from_json(const nlohmann::json& j,
+                                                   const std::string& source);
+SequenceDescription read_sequence_json(const std::filesystem::path& path);
+void write_sequence_json(const std::filesystem::path& path, const SequenceDescription& d);
+RadarSensor sensor_of(const SequenceDescription& d);
+
+struct SequenceFrame {
+  int64_t stamp_ns = 0;
+  std::filesystem::path radar_file;  // may not exist for simulated data rendered on demand
+  core::Pose2 gt;                    // map frame
+};
+
+class RadarSimulator;
+class SimWorld;
+
+// A sequence folder opened through its sequence.json. Frames are num_frames from first_frame
+// of the layout's scan list.
+class Sequence {
+ public:
+  // Throws metrics::InputError naming the file on a missing or malformed sequence.json, GT,
+  // odometry or radar listing, or on fewer frames than the description claims.
+  static Sequence open(const std::filesystem::path& dir);
+  ~Sequence();
+  Sequence(Sequence&&) noexcept;
+  Sequence& operator=(Sequence&&) noexcept;
+
+  const SequenceDescription& description() const { return description_; }
+  const std::filesystem::path& dir() const { return dir_; }
+  std::size_t size() const { return frames_.size(); }
+  const SequenceFrame& frame(std::size_t i) const { return frames_.at(i); }
+  std::vector<core::Pose2> gt_poses() const;
+  // Steps between consecutive frames (size() - 1), or empty without an odometry file.
+  const std::vector<core::Pose2>& odometry() const { return odometry_; }
+  std::filesystem::path map_json() const;
+  // Reads frame i's radar file; for simulated data whose file is missing, renders it (the same
+  // bytes as when the sequence was written).
+  PolarScan scan(std::size_t i) const;
+  // Metres along the GT and seconds between the first and last frame.
+  double length_m() const;
+  double duration_s() const;
+
+ private:
+  Sequence() = default;
+  std::filesystem::path dir_;
+  SequenceDescription description_;
+  std::vector<SequenceFrame> frames_;
+  std::vector<core::Pose2> odometry_;
+  struct OnDemand;
+  mutable std::unique_ptr<OnDemand> on_demand_;
+};
+
+}  // namespace rall::datasets

@@ -1,0 +1,202 @@
+// A sequence folder opened through its sequence.json.
+#include "rall/datasets/sequence.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+
+#include "rall/datasets/mulran_global_pose.hpp"
+#include "rall/datasets/mulran_radar.hpp"
+#include "rall/datasets/pose_file.hpp"
+#include "rall/datasets/radar_simulator.hpp"
+#include "rall/datasets/robotcar_odometry.hpp"
+#include "rall/datasets/robotcar_radar.hpp"
+#include "rall/datasets/sim_params.hpp"
+#include "rall/datasets/sim_world.hpp"
+#include "rall/datasets/simulated_sequence.hpp"
+#include "rall/metrics/input_error.hpp"
+
+namespace rall::datasets {
+
+namespace fs = std::filesystem;
+
+struct Sequence::OnDemand {
+  cv::Mat map;
+  core::MapInfo info;
+  RadarSimParams params;
+  std::unique_ptr<SimWorld> world;
+  std::unique_ptr<RadarSimulator> simulator;
+  std::vector<core::Pose2> route;
+};
+
+namespace {
+
+fs::path resolve(const fs::path& dir, const std::string& file) {
+  const fs::path p(file);
+  return p.is_absolute() ? p : dir / p;
+}
+
+std::vector<std::pair<int64_t, fs::path>> list_numbered_pngs(const fs::path& folder) {
+  if (!fs::is_directory(folder))
+    metrics::throw_input_error(folder.string(), 0, "missing radar folder");
+  std::vector<std::pair<int64_t, fs::path>> files;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (entry.path().extension() != ".png") continue;
+    const std::string stem = entry.path().stem().string();
+    int64_t stamp = 0;
+    const auto [end, ec] = std::from_chars(stem.data(), stem.data() + stem.size(), stamp);
+    if (ec != std::errc() || end != stem.data() + stem.size())
+      metrics::throw_input_error(entry.path().string(), 0, "a radar file name must be a timestamp");
+    files.emplace_back(stamp, entry.path());
+  }
+  if (files.empty()) metrics::throw_input_error(folder.string(), 0, "no radar scans (.png) in the folder");
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+core::Pose2 interpolate(const MulRanGlobalPoses& gt, int64_t stamp, const fs::path& file) {
+  const auto it = std::lower_bound(gt.stamps_ns.begin(), gt.stamps_ns.end(), stamp);
+  if (it == gt.stamps_ns.end() || (it == gt.stamps_ns.begin() && *it != stamp))
+    metrics::throw_input_error(file.string(), 0,
+                               "no GT around radar stamp " + std::to_string(stamp) +
+                                   " ns (GT spans " + std::to_string(gt.stamps_ns.front()) + ".." +
+                                   std::to_string(gt.stamps_ns.back()) + ")");
+  const std::size_t k = static_cast<std::size_t>(it - gt.stamps_ns.begin());
+  if (*it == stamp) return gt.poses[k];
+  const core::Pose2& a = gt.poses[k - 1];
+  const core::Pose2& b = gt.poses[k];
+  const double f = static_cast<double>(stamp - gt.stamps_ns[k - 1]) /
+                   static_cast<double>(gt.stamps_ns[k] - gt.stamps_ns[k - 1]);
+  return {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y),
+          core::wrap_angle(a.theta + f * core::wrap_angle(b.theta - a.theta))};
+}
+
+}  // namespace
+
+Sequence::~Sequence() = default;
+Sequence::Sequence(Sequence&&) noexcept = default;
+Sequence& Sequence::operator=(Sequence&&) noexcept = default;
+
+Sequence Sequence::open(const fs::path& dir) {
+  Sequence s;
+  s.dir_ = dir;
+  s.description_ = read_sequence_json(dir / "sequence.json");
+  const SequenceDescription& d = s.description_;
+  const fs::path gt_path = resolve(dir, d.gt_file);
+  const std::size_t first = static_cast<std::size_t>(d.first_frame);
+  const std::size_t n = static_cast<std::size_t>(d.num_frames);
+  auto need = [&](std::size_t available, const fs::path& what) {
+    if (available < first + n)
+      metrics::throw_input_error(what.string(), 0,
+                                 "holds " + std::to_string(available) + " frames; sequence.json asks for " +
+                                     std::to_string(first + n) + " (first_frame + num_frames)");
+  };
+
+  std::vector<std::pair<int64_t, fs::path>> radar;  // stamp in the layout's unit, file
+  if (d.layout == "robotcar") {
+    for (const auto& st : read_robotcar_timestamps(dir / "radar.timestamps"))
+      radar.emplace_back(st.stamp_us, dir / "radar" / (std::to_string(st.stamp_us) + ".png"));
+  } else if (d.layout == "mulran") {
+    radar = list_numbered_pngs(dir / "sensor_data/radar/polar");
+  }
+
+  std::vector<core::Pose2> gt;
+  if (d.gt_format == "rall") {
+    gt = read_pose2_file(gt_path);
+    need(gt.size(), gt_path);
+    gt = std::vector<core::Pose2>(gt.begin() + first, gt.begin() + first + n);
+    for (core::Pose2& p : gt) p = core::compose(d.gt_to_map, p);
+  } else if (d.gt_format == "robotcar-radar-odometry") {
+    need(radar.size(), dir / "radar.timestamps");
+    std::vector<int64_t> stamps;
+    for (std::size_t i = first; i < first + n; ++i) stamps.push_back(radar[i].first);
+    const auto chain =
+        integrate_robotcar_odometry(read_robotcar_radar_odometry(gt_path), stamps, d.gt_to_map);
+    if (chain.poses.size() < n)
+      metrics::throw_input_error(gt_path.string(), 0,
+                                 "joins only " + std::to_string(chain.poses.size()) + " of the " +
+                                     std::to_string(n) + " scans into a trajectory");
+    gt = chain.poses;
+  } else {  // mulran-global-pose
+    need(radar.size(), dir / "sensor_data/radar/polar");
+    std::optional<Eigen::Vector2d> origin;
+    if (d.utm_origin_m) origin = Eigen::Vector2d((*d.utm_origin_m)[0], (*d.utm_origin_m)[1]);
+    const MulRanGlobalPoses poses = read_mulran_global_pose(gt_path, origin);
+    for (std::size_t i = first; i < first + n; ++i)
+      gt.push_back(core::compose(d.gt_to_map, interpolate(poses, radar[i].first, gt_path)));
+  }
+
+  for (std::size_t k = 0; k < n; ++k) {
+    SequenceFrame f;
+    f.gt = gt[k];
+    if (!radar.empty()) {
+      need(radar.size(), dir);
+      f.stamp_ns = d.layout == "robotcar" ? radar[first + k].first * 1000 : radar[first + k].first;
+      f.radar_file = radar[first + k].second;
+    }
+    s.frames_.push_back(f);
+  }
+
+  if (!d.odom_file.empty()) {
+    const fs::path odom = resolve(dir, d.odom_file);
+    const std::vector<core::Pose2> steps = read_odometry_steps_file(odom);
+    if (n > 0 && steps.size() < first + n - 1)
+      metrics::throw_input_error(odom.string(), 0,
+                                 "holds " + std::to_string(steps.size()) + " steps; " +
+                                     std::to_string(first + n - 1) + " needed");
+    if (n > 0) s.odometry_.assign(steps.begin() + first, steps.begin() + first + n - 1);
+  }
+  return s;
+}
+
+std::vector<core::Pose2> Sequence::gt_poses() const {
+  std::vector<core::Pose2> poses;
+  for (const SequenceFrame& f : frames_) poses.push_back(f.gt);
+  return poses;
+}
+
+fs::path Sequence::map_json() const { return resolve(dir_, description_.map); }
+
+PolarScan Sequence::scan(std::size_t i) const {
+  const SequenceFrame& f = frames_.at(i);
+  const RadarSensor sensor = sensor_of(description_);
+  if (!f.radar_file.empty() && fs::exists(f.radar_file)) {
+    if (description_.layout == "robotcar") return read_robotcar_scan(f.radar_file, sensor);
+    return read_mulran_polar_png(f.radar_file, sensor);
+  }
+  if (description_.radar_source != "simulated")
+    metrics::throw_input_error(f.radar_file.empty() ? dir_.string() : f.radar_file.string(), 0,
+                               "missing radar scan of frame " + std::to_string(i));
+  if (!on_demand_) {
+    auto od = std::make_unique<OnDemand>();
+    od->info = core::read_map_json(map_json());
+    od->map = core::load_map_image(od->info);
+    od->params = sim_params_from_json(*description_.sim_params);
+    od->route = read_pose2_file(resolve(dir_, description_.sim_route));
+    od->world = std::make_unique<SimWorld>(od->map, od->info, od->route, od->params,
+                                           *description_.sim_seed);
+    od->simulator = std::make_unique<RadarSimulator>(*od->world, sensor, od->params, *description_.sim_seed);
+    on_demand_ = std::move(od);
+  }
+  const int route_frame = description_.sim_route_first + description_.first_frame + static_cast<int>(i);
+  if (route_frame >= static_cast<int>(on_demand_->route.size()))
+    metrics::throw_input_error(resolve(dir_, description_.sim_route).string(), 0,
+                               "has no pose for frame " + std::to_string(route_frame));
+  // The route's own pose, not the GT read back from text: the same bytes as when written.
+  return render_as_written(*on_demand_->simulator, route_frame, on_demand_->route[route_frame],
+                           on_demand_->params.frame_period_s, description_.layout);
+}
+
+double Sequence::length_m() const {
+  double s = 0.0;
+  for (std::size_t i = 1; i < frames_.size(); ++i)
+    s += std::hypot(frames_[i].gt.x - frames_[i - 1].gt.x, frames_[i].gt.y - frames_[i - 1].gt.y);
+  return s;
+}
+
+double Sequence::duration_s() const {
+  if (frames_.size() < 2) return 0.0;
+  return static_cast<double>(frames_.back().stamp_ns - frames_.front().stamp_ns) * 1e-9;
+}
+
+}  // namespace rall::datasets

@@ -1,0 +1,142 @@
+// Simulated sequences in the real layouts, read back by the real adapters through
+// sequence.json; on-demand rendering gives the written bytes; sequence.json is strict.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "rall/datasets/pose_file.hpp"
+#include "rall/datasets/sequence.hpp"
+#include "rall/datasets/simulated_sequence.hpp"
+#include "rall/metrics/input_error.hpp"
+#include "sim_fixture.hpp"
+
+namespace {
+
+using namespace rall;
+namespace fs = std::filesystem;
+
+datasets::SimulationRequest request(const test::SimFixture& f, const std::string& layout) {
+  datasets::SimulationRequest r;
+  r.name = "fixture-" + layout;
+  r.map_json = f.map_json;
+  r.route = f.route;
+  for (std::size_t i = 1; i < f.route.size(); ++i)
+    r.odometry.push_back(core::between(f.route[i - 1], f.route[i]));
+  r.sensor = layout == "robotcar" ? datasets::cts350x() : datasets::cir204h();
+  r.layout = layout;
+  r.first = 2;
+  r.end = 6;
+  r.seed = 21;
+  r.threads = 2;
+  return r;
+}
+
+class SimulatedSequence : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SimulatedSequence, WrittenInTheRealLayoutAndReadBack) {
+  const std::string layout = GetParam();
+  const fs::path root = fs::temp_directory_path() / ("rall_seq_" + layout);
+  fs::remove_all(root);
+  const auto f = test::make_sim_fixture(root / "world");
+  const auto r = request(f, layout);
+  const auto summary = datasets::write_simulated_sequence(r, root / "seq");
+  EXPECT_EQ(summary.rendered, 4);
+
+  const datasets::Sequence s = datasets::Sequence::open(root / "seq");
+  ASSERT_EQ(s.size(), 4u);
+  EXPECT_EQ(s.description().radar_source, "simulated");
+  EXPECT_EQ(s.description().layout, layout);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    EXPECT_NEAR(s.frame(i).gt.x, f.route[2 + i].x, 1e-5) << i;
+    EXPECT_NEAR(s.frame(i).gt.y, f.route[2 + i].y, 1e-5) << i;
+    EXPECT_NEAR(s.frame(i).gt.theta, f.route[2 + i].theta, 1e-6) << i;
+  }
+  ASSERT_EQ(s.odometry().size(), 3u);
+  EXPECT_NEAR(s.odometry()[0].x, 2.0, 1e-6);
+  EXPECT_NEAR(s.duration_s(), 0.75, 1e-6);
+  EXPECT_NEAR(s.length_m(), 6.0, 1e-4);
+
+  // The file of frame 1 equals an on-demand render of it, once the file is gone.
+  const datasets::PolarScan written = s.scan(1);
+  EXPECT_EQ(written.bin_count(), r.sensor.bins);
+  fs::remove(s.frame(1).radar_file);
+  const datasets::PolarScan rendered = s.scan(1);
+  EXPECT_EQ(cv::norm(written.intensities, rendered.intensities, cv::NORM_INF), 0.0);
+  EXPECT_EQ(written.azimuths_rad, rendered.azimuths_rad);
+  EXPECT_EQ(written.stamp_ns, rendered.stamp_ns);
+
+  // Resuming writes only what is missing; a sub-span renders the same bytes for its frames.
+  EXPECT_EQ(datasets::write_simulated_sequence(r, root / "seq").rendered, 1);
+  auto part = r;
+  part.first = 3;
+  part.end = 5;
+  datasets::write_simulated_sequence(part, root / "part");
+  const datasets::Sequence p = datasets::Sequence::open(root / "part");
+  EXPECT_EQ(cv::norm(p.scan(0).intensities, s.scan(1).intensities, cv::NORM_INF), 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Layouts, SimulatedSequence, ::testing::Values("robotcar", "mulran"));
+
+// An independent reading of the RobotCar bytes against the published row layout.
+TEST(SimulatedSequence, RobotCarRowsFollowThePublishedLayout) {
+  const fs::path root = fs::temp_directory_path() / "rall_seq_bytes";
+  fs::remove_all(root);
+  const auto f = test::make_sim_fixture(root / "world");
+  datasets::write_simulated_sequence(request(f, "robotcar"), root / "seq");
+  std::ifstream stamps(root / "seq/radar.timestamps");
+  long long first_us = 0;
+  int flag = 0;
+  stamps >> first_us >> flag;
+  EXPECT_EQ(flag, 1);
+  const cv::Mat raw =
+      cv::imread((root / "seq/radar" / (std::to_string(first_us) + ".png")).string(),
+                 cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(raw.type(), CV_8UC1);
+  ASSERT_EQ(raw.cols, 11 + 3768);
+  ASSERT_EQ(raw.rows, 400);
+  for (int row : {0, 1, 399}) {
+    const uint8_t* b = raw.ptr<uint8_t>(row);
+    long long us = 0;
+    for (int k = 7; k >= 0; --k) us = (us << 8) | b[k];
+    EXPECT_EQ(us, first_us + row * 625) << row;  // 0.25 s / 400 azimuths
+    EXPECT_EQ(b[8] | (b[9] << 8), 13 + 14 * row) << row;
+    EXPECT_EQ(b[10], 255);
+  }
+}
+
+TEST(SequenceJson, StrictAboutKeysAndSimulatedProvenance) {
+  datasets::SequenceDescription d;
+  d.name = "x";
+  d.map = "map.json";
+  d.gt_file = "gt.txt";
+  d.gt_format = "rall";
+  d.num_frames = 3;
+  nlohmann::json j = datasets::to_json(d);
+  EXPECT_NO_THROW(datasets::sequence_description_from_json(j, "t.json"));
+  auto with = [&](const std::string& key, const nlohmann::json& value) {
+    nlohmann::json k = j;
+    k[key] = value;
+    return k;
+  };
+  auto message = [](const nlohmann::json& bad) {
+    try {
+      datasets::sequence_description_from_json(bad, "t.json");
+    } catch (const metrics::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message(with("frist_frame", 1)).find("frist_frame"), std::string::npos);
+  EXPECT_NE(message(with("layout", "kitti")).find("layout"), std::string::npos);
+  EXPECT_NE(message(with("radar_source", "simulated")).find("sim_seed"), std::string::npos);
+  EXPECT_NE(message(with("sim_seed", 3)).find("real data"), std::string::npos);
+  nlohmann::json missing = j;
+  missing.erase("gt_file");
+  EXPECT_NE(message(missing).find("gt_file"), std::string::npos);
+  EXPECT_THROW(datasets::Sequence::open(fs::temp_directory_path() / "rall_no_such_sequence"),
+               metrics::InputError);
+}
+
+}  // namespace

@@ -1,0 +1,167 @@
+#include "commands/simulate.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "commands/commands.hpp"
+#include "rall/core/map_info.hpp"
+#include "rall/datasets/named_sequences.hpp"
+#include "rall/datasets/pose_file.hpp"
+#include "rall/datasets/sequence.hpp"
+#include "rall/datasets/simulated_sequence.hpp"
+
+namespace rall::tools {
+
+namespace fs = std::filesystem;
+
+std::pair<int, int> parse_frame_span(const std::string& text, int size) {
+  if (text.empty()) return {0, size};
+  const auto colon = text.find(':');
+  auto bad = [&](const std::string& why) {
+    throw std::invalid_argument("--frames '" + text + "': " + why);
+  };
+  if (colon == std::string::npos) bad("expected A:B (half-open, A included, B not)");
+  auto number = [&](const std::string& part, int fallback) {
+    if (part.empty()) return fallback;
+    std::size_t used = 0;
+    int v = 0;
+    try {
+      v = std::stoi(part, &used);
+    } catch (const std::exception&) {
+      bad("'" + part + "' is not a whole number");
+    }
+    if (used != part.size()) bad("'" + part + "' is not a whole number");
+    return v;
+  };
+  const int a = number(text.substr(0, colon), 0), b = number(text.substr(colon + 1), size);
+  if (a < 0 || b > size || b <= a)
+    bad("must satisfy 0 <= A < B <= " + std::to_string(size) + " (the route's poses)");
+  return {a, b};
+}
+
+namespace {
+
+datasets::RadarSensor sensor_by_name(const std::string& name) {
+  if (name == "cts350x") return datasets::cts350x();
+  if (name == "cir204h") return datasets::cir204h();
+  throw std::invalid_argument("unknown sensor '" + name + "' (expected cts350x or cir204h)");
+}
+
+// One line, rewritten in place: frames, rate and time left.
+std::function<void(int, int)> progress_line(const std::string& label) {
+  const auto start = std::chrono::steady_clock::now();
+  return [label, start](int done, int total) {
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double rate = done / std::max(s, 1e-9);
+    std::fprintf(stderr, "\r%s: frame %d / %d, %.1f frames/s, ETA %.0f s   ", label.c_str(),
+                 done, total, rate, (total - done) / std::max(rate, 1e-9));
+    if (done == total) std::fprintf(stderr, "\n");
+  };
+}
+
+int simulate(datasets::SimulationRequest request, const fs::path& out) {
+  std::cout << "rall simulate: " << request.name << ", " << request.sensor.name << " in the "
+            << request.layout << " layout, frames " << request.first << ":" << request.end
+            << " of " << request.route.size() << ", seed " << request.seed << " -> "
+            << out.string() << "\n";
+  request.progress = progress_line("simulate");
+  const auto summary = datasets::write_simulated_sequence(request, out);
+  std::cout << "rendered " << summary.rendered << " frames, kept " << summary.kept
+            << " already written; " << (out / "sequence.json").string() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int run_simulate(const SimulateArgs& args) {
+  datasets::SimulationRequest r;
+  r.name = args.name.empty() ? fs::path(args.out).filename().string() : args.name;
+  r.map_json = args.map;
+  r.route_file = args.poses;
+  r.route = datasets::read_pose2_file(args.poses);
+  if (!args.odometry.empty()) r.odometry = datasets::read_odometry_steps_file(args.odometry);
+  r.sensor = sensor_by_name(args.sensor);
+  r.layout = args.layout;
+  int usable = static_cast<int>(r.route.size());
+  if (!r.odometry.empty()) usable = std::min(usable, static_cast<int>(r.odometry.size()) + 1);
+  std::tie(r.first, r.end) = parse_frame_span(args.frames, usable);
+  r.seed = args.seed;
+  r.params = load_sim_params(args.params);
+  r.threads = args.threads;
+  return simulate(r, args.out);
+}
+
+int run_dataset_build(const DatasetBuildArgs& args) {
+  const auto named = datasets::find_named_sim_sequence(args.name);
+  if (!named)
+    throw std::invalid_argument("unknown sequence '" + args.name +
+                                "' (known: " + datasets::named_sim_sequence_list() + ")");
+  const fs::path release = args.data;
+  datasets::check_release_folder(release, {named->release});
+  fs::create_directories(args.out);
+
+  core::MapInfo info;
+  info.image = fs::absolute(release / "maps" / named->release.map.image);
+  info.res_m = 0.25;
+  info.convention_abcd = named->release.map.convention_abcd;
+  const fs::path map_json = fs::path(args.out) / "map.json";
+  core::write_map_json(map_json, info);
+
+  datasets::SimulationRequest r;
+  r.name = named->name;
+  r.map_json = map_json;
+  r.route_file = release / named->release.gt;
+  r.route = datasets::read_pose2_file(r.route_file);
+  r.odometry = datasets::read_odometry_steps_file(release / named->release.odom);
+  const int usable = std::min(static_cast<int>(r.route.size()), static_cast<int>(r.odometry.size()) + 1);
+  r.route.resize(usable);
+  r.sensor = sensor_by_name(named->sensor);
+  r.layout = named->layout;
+  std::tie(r.first, r.end) = parse_frame_span(args.frames, usable);
+  r.seed = named->seed;
+  r.params = load_sim_params(args.params);
+  r.threads = args.threads;
+  const double mb_per_frame = named->layout == "robotcar" ? 0.55 : 0.5;
+  std::cout << "rall dataset build: " << named->name << " from " << named->release.name
+            << (named->release.training_only ? " (training only)" : "") << ", about "
+            << static_cast<int>((r.end - r.first) * mb_per_frame) << " MB of radar PNGs\n";
+  return simulate(r, args.out);
+}
+
+int run_dataset_info(const DatasetInfoArgs& args) {
+  const datasets::Sequence s = datasets::Sequence::open(args.dir);
+  const datasets::SequenceDescription& d = s.description();
+  std::size_t missing = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (s.frame(i).radar_file.empty() || !fs::exists(s.frame(i).radar_file)) ++missing;
+  nlohmann::json j = {{"name", d.name},
+                      {"frames", s.size()},
+                      {"length_m", s.length_m()},
+                      {"duration_s", s.duration_s()},
+                      {"sensor", d.sensor},
+                      {"layout", d.layout},
+                      {"map", s.map_json().string()},
+                      {"radar_source", d.radar_source},
+                      {"odometry_steps", s.odometry().size()},
+                      {"radar_files_missing", missing}};
+  if (args.json) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("%s: %zu frames, %.1f m in %.1f s, %s radar (%s layout), map %s\n", d.name.c_str(),
+              s.size(), s.length_m(), s.duration_s(), d.sensor.c_str(), d.layout.c_str(),
+              s.map_json().string().c_str());
+  std::printf("radar: %s%s; odometry: %zu steps\n", d.radar_source.c_str(),
+              d.radar_source == "simulated"
+                  ? (" (seed " + std::to_string(*d.sim_seed) + ", not the dataset's radar)").c_str()
+                  : "",
+              s.odometry().size());
+  if (missing > 0)
+    std::printf("%zu radar files missing%s\n", missing,
+                d.radar_source == "simulated" ? " (rendered on demand when read)" : "");
+  return 0;
+}
+
+}  // namespace rall::tools

@@ -1,0 +1,33 @@
+#pragma once
+// `rall simulate`, `rall dataset build` and `rall dataset info`: simulated sequences in the real
+// RobotCar / MulRan layouts, the named benchmark sequences, and a summary of any sequence.
+#include <cstdint>
+#include <string>
+
+namespace rall::tools {
+
+struct SimulateArgs {
+  std::string map, poses, odometry, sensor = "cts350x", frames, layout = "robotcar", out, params;
+  std::string name;
+  uint64_t seed = 1;
+  int threads = 2;
+};
+int run_simulate(const SimulateArgs& args);
+
+struct DatasetBuildArgs {
+  std::string name, data, out, frames, params;
+  int threads = 2;
+};
+int run_dataset_build(const DatasetBuildArgs& args);
+
+struct DatasetInfoArgs {
+  std::string dir;
+  bool json = false;
+};
+int run_dataset_info(const DatasetInfoArgs& args);
+
+// "A:B" (half-open; either side may be empty: start or end of the route) within [0, size).
+// Throws std::invalid_argument naming the text.
+std::pair<int, int> parse_frame_span(const std::string& text, int size);
+
+}  // namespace rall::tools
