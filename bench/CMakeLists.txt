@@ -5,6 +5,7 @@ add_executable(rall_bench
   bench_cost_volume.cpp
   bench_model.cpp
   bench_datasets.cpp
+  bench_simulator.cpp
 )
 target_link_libraries(rall_bench PRIVATE rall_tools_lib rall_metrics rall_core_nn benchmark::benchmark rall_warnings)
 target_compile_definitions(rall_bench PRIVATE RALL_SHARED_DATA_DIR="${RALL_SHARED_DATA_DIR}")

@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "rall/metrics/report.hpp"
-#include "rall/tools/example_loop.hpp"
+#include "rall/datasets/world_generator.hpp"
 #include "rall/tools/ro_table.hpp"
 
 namespace {
@@ -16,13 +16,28 @@ std::filesystem::path release_dir() {
   return std::filesystem::path(RALL_SHARED_DATA_DIR) / "rall-official";
 }
 
-const rall::tools::ExampleLoop& example() {
-  static const rall::tools::ExampleLoop loop = [] {
-    rall::tools::ExampleLoopConfig config;
-    config.laps = 8;  // about 9 000 poses, the size of one Oxford sequence
-    return rall::tools::make_example_loop(config);
+struct ExampleRun {
+  rall::metrics::Trajectory gt, est;
+  std::vector<rall::metrics::Cov3> covariances;
+};
+
+// A generated drive of about 9 000 poses (one Oxford sequence) with its drifting odometry.
+const ExampleRun& example() {
+  static const ExampleRun run = [] {
+    rall::datasets::WorldParams params;
+    params.frames = 9000;
+    const auto world = rall::datasets::generate_world(params);
+    ExampleRun r;
+    rall::core::Pose2 pose = world.gt.front();
+    for (std::size_t i = 0; i < world.gt.size(); ++i) {
+      r.gt.poses.push_back(rall::core::to_isometry3d(world.gt[i]));
+      r.est.poses.push_back(rall::core::to_isometry3d(pose));
+      if (i < world.odometry.size()) pose = rall::core::compose(pose, world.odometry[i]);
+      r.covariances.push_back(rall::metrics::Cov3::Identity() * 0.5);
+    }
+    return r;
   }();
-  return loop;
+  return run;
 }
 
 void BM_Ate(benchmark::State& state) {

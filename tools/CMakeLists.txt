@@ -1,7 +1,7 @@
 # tools/: the `rall` command line and the library behind it (reports, tables, checks, plots).
 # May depend on core, datasets and metrics; nothing depends on tools.
 add_library(rall_tools_lib STATIC
-  lib/src/example_loop.cpp
+  lib/src/map_overlay.cpp
   lib/src/provenance.cpp
   lib/src/report_check.cpp
   lib/src/ro_table.cpp

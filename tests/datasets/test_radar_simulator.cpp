@@ -27,6 +27,7 @@ datasets::RadarSimParams quiet_params() {
   p.interference_streak_prob = 0.0;
   p.ghost_db = -200.0;
   p.streak_db = -200.0;
+  p.facet_sigma_db = 0.0;  // equally bright facets: the geometry alone decides
   return p;
 }
 
@@ -61,9 +62,10 @@ TEST(RadarSimulator, WallsAppearAtTheirRangeOnTheClockwiseAzimuths) {
     EXPECT_GT(mean_level(scan, row, 7.6, 8.4), mean_level(scan, row, 3.0, 7.0) + 25) << row;
     EXPECT_GT(mean_level(scan, row, 7.6, 8.4), 40.0) << row;
   }
-  // The box at (40, 20): range 44.7 m, 26.6 deg to the left, i.e. azimuth 333.4 deg.
+  // The box spans x 36..44, y 16..24: the ray 26.6 deg to the left (azimuth 333.4 deg) meets
+  // its near face x = 36 at y = 18, 40.2 m away.
   const int box = azimuth_row(scan, 360 - 26.57);
-  EXPECT_GT(mean_level(scan, box, 38.0, 46.0), mean_level(scan, box, 25.0, 35.0) + 8);
+  EXPECT_GT(mean_level(scan, box, 39.9, 40.6), mean_level(scan, box, 25.0, 35.0) + 15);
   // Forward along the street nothing is hit: the level stays at the noise floor.
   EXPECT_LT(mean_level(scan, azimuth_row(scan, 0), 20, 100), 15.0);
   // Encoder azimuths as the real sample: 13 + 14 i ticks of 5600.

@@ -1,6 +1,5 @@
 rall_add_test(test_tools
   test_report_check.cpp
-  test_example_loop.cpp
   LIBS rall_tools_lib)
 
 # The RO table regenerated from the release data and checked against the committed baseline.
@@ -8,3 +7,14 @@ add_test(NAME ro_table_regression
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ro_regression.sh $<TARGET_FILE:rall>
                  ${RALL_SHARED_DATA_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/ro_regression)
 set_tests_properties(ro_table_regression PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The simulator's look against the real radar samples, with its thresholds (exit 4 when missed).
+add_test(NAME sim_vs_real_regression
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_vs_real.sh $<TARGET_FILE:rall>
+                 ${RALL_SHARED_DATA_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/sim_vs_real)
+set_tests_properties(sim_vs_real_regression PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The README's main job, shortened: world, simulated radar, report and picture.
+add_test(NAME demo_smoke
+         COMMAND bash -c "$<TARGET_FILE:rall> demo --frames 300 --out ${CMAKE_BINARY_DIR}/demo_smoke && test -s ${CMAKE_BINARY_DIR}/demo_smoke/report.json && test -s ${CMAKE_BINARY_DIR}/demo_smoke/demo.png && grep -q '\"radar_source\": \"simulated\"' ${CMAKE_BINARY_DIR}/demo_smoke/report.json")
+set_tests_properties(demo_smoke PROPERTIES TIMEOUT 600)

@@ -38,6 +38,8 @@ int run_embed(const EmbedArgs& args);
 struct DemoArgs {
   std::string out = "out/demo";
   unsigned seed = 7;
+  int frames = 400;
+  int threads = 2;
 };
 int run_demo(const DemoArgs& args);
 

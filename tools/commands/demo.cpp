@@ -1,52 +1,118 @@
+// The README's main job on a fresh machine: a procedural world, simulated CTS350-X radar along
+// a loop through it, read back through sequence.json like any dataset, a report and a picture.
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 
+#include <opencv2/imgproc.hpp>
+
 #include "commands.hpp"
+#include "rall/datasets/png_file.hpp"
+#include "rall/datasets/polar_to_cartesian.hpp"
+#include "rall/datasets/radar_texture_stats.hpp"
+#include "rall/datasets/sequence.hpp"
+#include "rall/datasets/simulated_sequence.hpp"
+#include "rall/datasets/world_generator.hpp"
 #include "rall/metrics/report.hpp"
 #include "rall/metrics/trajectory_io.hpp"
-#include "rall/tools/example_loop.hpp"
+#include "rall/tools/map_overlay.hpp"
 #include "rall/tools/provenance.hpp"
-#include "rall/tools/trajectory_plot.hpp"
 #include "summary.hpp"
 
 namespace rall::tools {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+metrics::Trajectory to_trajectory(const std::vector<core::Pose2>& poses) {
+  metrics::Trajectory t;
+  for (const core::Pose2& p : poses) t.poses.push_back(core::to_isometry3d(p));
+  return t;
+}
+
+std::vector<core::Pose2> dead_reckoning(const core::Pose2& start,
+                                        const std::vector<core::Pose2>& steps) {
+  std::vector<core::Pose2> poses = {start};
+  for (const core::Pose2& s : steps) poses.push_back(core::compose(poses.back(), s));
+  return poses;
+}
+
+}  // namespace
+
 int run_demo(const DemoArgs& args) {
-  ExampleLoopConfig config;
-  config.seed = args.seed;
-  std::cout << "rall demo: generating a " << config.laps << "-lap " << config.block_x_m << " x "
-            << config.block_y_m << " m loop with odometry drift (scale +"
-            << 100 * config.odom_scale_error << " %, yaw bias "
-            << config.odom_yaw_bias_deg_per_frame << " deg/frame), seed " << args.seed << "\n";
-  const ExampleLoop loop = make_example_loop(config);
-
+  const auto started = std::chrono::steady_clock::now();
   const fs::path out(args.out);
-  metrics::write_trajectory(out / "gt.txt", loop.gt, metrics::TrajectoryFormat::kRall);
-  metrics::write_trajectory(out / "est.txt", loop.est, metrics::TrajectoryFormat::kRall);
-  metrics::write_covariances(out / "cov.txt", loop.covariances);
+  datasets::WorldParams world_params;
+  world_params.seed = args.seed;
+  world_params.frames = args.frames;
+  std::cout << "rall demo: generating a world (seed " << args.seed << ", " << args.frames
+            << " frames at 4 Hz)\n";
+  const datasets::GeneratedWorld world = datasets::generate_world(world_params);
+  datasets::write_generated_world(world, world_params, out / "world");
 
-  nlohmann::json report = metrics::evaluate_trajectory(loop.gt, loop.est, loop.covariances,
-                                                       metrics::EvaluationOptions{});
-  report["example"] = {{"kind", "generated loop, dead-reckoned odometry with known drift"},
-                       {"laps", config.laps},
-                       {"block_x_m", config.block_x_m},
-                       {"block_y_m", config.block_y_m},
-                       {"odom_scale_error", config.odom_scale_error},
-                       {"odom_yaw_bias_deg_per_frame", config.odom_yaw_bias_deg_per_frame},
-                       {"odom_sigma_m", config.odom_sigma_m},
-                       {"odom_sigma_deg", config.odom_sigma_deg},
-                       {"seed", args.seed}};
-  report["provenance"] = make_provenance({}, "none");
+  datasets::SimulationRequest request;
+  request.name = "demo-world-" + std::to_string(args.seed);
+  request.map_json = out / "world/map.json";
+  request.route_file = out / "world/gt.txt";
+  request.route = world.gt;
+  request.odometry = world.odometry;
+  request.sensor = datasets::cts350x();
+  request.layout = "robotcar";
+  request.first = 0;
+  request.end = static_cast<int>(world.gt.size());
+  request.seed = args.seed;
+  request.threads = args.threads;
+  request.progress = [](int done, int total) {
+    if (done % 25 == 0 || done == total)
+      std::fprintf(stderr, "\rsimulating CTS350-X radar: frame %d / %d   %s", done, total,
+                   done == total ? "\n" : "");
+  };
+  datasets::write_simulated_sequence(request, out / "sequence");
+
+  // From here on only what a user of a real download would have: the sequence folder.
+  const datasets::Sequence sequence = datasets::Sequence::open(out / "sequence");
+  const std::vector<core::Pose2> gt = sequence.gt_poses();
+  const std::vector<core::Pose2> odom = dead_reckoning(gt.front(), sequence.odometry());
+  nlohmann::json report = metrics::evaluate_trajectory(to_trajectory(gt), to_trajectory(odom),
+                                                       std::nullopt, metrics::EvaluationOptions{});
+  report["method"] = "odometry only (dead reckoning of the sequence's odom.txt)";
+  std::vector<datasets::PolarScan> sample;
+  for (std::size_t i = 0; i < sequence.size(); i += std::max<std::size_t>(1, sequence.size() / 8))
+    sample.push_back(sequence.scan(i));
+  nlohmann::json texture = datasets::to_json(datasets::compute_texture_stats(sample, {}));
+  texture.erase("histogram");
+  report["radar"] = {{"sensor", "cts350x"}, {"frames", sequence.size()},
+                     {"texture_of_sampled_frames", texture}};
+  report["world"] = {{"seed", args.seed},
+                     {"loop_length_m", world.loop_length_m},
+                     {"world_size_m", world.world_size_m}};
+  report["provenance"] = make_provenance(
+      {out / "world/map.png", out / "world/gt.txt", out / "world/odom.txt"}, "simulated");
   metrics::write_text_atomically(out / "report.json", report.dump(2) + "\n");
-  plot_trajectories(out / "trajectory.png",
-                    {{"ground truth", &loop.gt, {40, 160, 40}},
-                     {"odometry (drifting)", &loop.est, {40, 40, 220}}},
-                    "rall demo: generated loop, odometry vs GT");
+
+  core::MapInfo info = core::read_map_json(sequence.map_json());
+  const cv::Mat map = core::load_map_image(info);
+  const cv::Mat tracks = draw_tracks_on_map(
+      map, info, {{"ground truth", gt, {40, 160, 40}}, {"odometry (drifting)", odom, {40, 40, 220}}},
+      "rall demo: procedural world, simulated radar (not real data)");
+  datasets::CartesianGrid grid;
+  grid.size_px = tracks.rows;
+  grid.res_m = 0.25;
+  const std::size_t shown = sequence.size() / 3;
+  const cv::Mat radar = overlay_radar_on_map(datasets::polar_to_cartesian(sequence.scan(shown), grid),
+                                             map, info, gt[shown],
+                                             grid.res_m, "frame " + std::to_string(shown) +
+                                                             ": simulated radar (orange) on the map (blue)");
+  cv::Mat picture;
+  cv::hconcat(std::vector<cv::Mat>{tracks, radar}, picture);
+  datasets::write_png_atomically(out / "demo.png", picture);
+
   print_summary(std::cout, report);
-  std::cout << "wrote " << (out / "report.json").string() << ", "
-            << (out / "trajectory.png").string() << ", gt.txt, est.txt, cov.txt\n";
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::printf("wrote %s, %s, world/, sequence/ in %.0f s (radar_source: simulated)\n",
+              (out / "report.json").c_str(), (out / "demo.png").c_str(), s);
   return 0;
 }
 

@@ -1,0 +1,32 @@
+#pragma once
+// Pictures on a map: trajectories drawn over the map image around them, and a radar image
+// overlaid on the map crop at its pose (map in blue, radar in orange).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "rall/core/map_info.hpp"
+#include "rall/core/pose2.hpp"
+
+namespace rall::tools {
+
+struct MapTrack {
+  std::string label;
+  std::vector<core::Pose2> poses;  // map frame
+  cv::Scalar bgr;
+};
+
+// The map window around every track (plus margin_m), scaled to about size_px on its long side,
+// with the tracks, a legend and a 100 m scale bar. BGR.
+cv::Mat draw_tracks_on_map(const cv::Mat& map, const core::MapInfo& info,
+                           const std::vector<MapTrack>& tracks, const std::string& title,
+                           int size_px = 900, double margin_m = 30.0);
+
+// radar (CV_8UC1, vehicle frame, forward up) blended over the map crop at `pose` with the same
+// size and resolution. BGR.
+cv::Mat overlay_radar_on_map(const cv::Mat& radar, const cv::Mat& map, const core::MapInfo& info,
+                             const core::Pose2& pose, double res_m, const std::string& title);
+
+}  // namespace rall::tools
