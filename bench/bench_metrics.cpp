@@ -4,8 +4,8 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "rall/metrics/report.hpp"
 #include "rall/datasets/world_generator.hpp"
+#include "rall/metrics/report.hpp"
 #include "rall/tools/ro_table.hpp"
 
 namespace {

@@ -19,7 +19,9 @@ const GeneratedWorld& demo_world() {
   return world;
 }
 
-RadarSensor sensor_for(bool robotcar) { return robotcar ? cts350x() : cir204h(); }
+RadarSensor sensor_for(bool robotcar) {
+  return robotcar ? cts350x() : cir204h();
+}
 
 void BM_SimulateFrame(benchmark::State& state, bool robotcar) {
   const GeneratedWorld& w = demo_world();
@@ -44,8 +46,10 @@ void BM_ReadSimulatedFrame(benchmark::State& state, bool robotcar) {
   const auto path = std::filesystem::temp_directory_path() /
                     (robotcar ? "rall_bench_sim_robotcar.png" : "rall_bench_sim_mulran.png");
   const PolarScan scan = sim.render(10, w.gt[10], 2.5, 0);
-  if (robotcar) write_robotcar_scan(path, scan);
-  else write_mulran_polar_png(path, scan);
+  if (robotcar)
+    write_robotcar_scan(path, scan);
+  else
+    write_mulran_polar_png(path, scan);
   PolarToCartesian converter(CartesianGrid{512, 0.25, rall::core::Sampling::kBilinear, 0.0});
   for (auto _ : state) {
     const PolarScan read = robotcar ? read_robotcar_scan(path) : read_mulran_polar_png(path);

@@ -39,9 +39,10 @@ std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app) {
   build->add_option("--format", mb->format, "robotcar-velodyne | mulran-ouster")
       ->required()
       ->check(CLI::IsMember({"robotcar-velodyne", "mulran-ouster"}));
-  build->add_option("--poses", mb->poses,
-                    "'timestamp x y theta' lines, MulRan global_pose.csv or RobotCar "
-                    "gt/radar_odometry.csv")
+  build
+      ->add_option("--poses", mb->poses,
+                   "'timestamp x y theta' lines, MulRan global_pose.csv or RobotCar "
+                   "gt/radar_odometry.csv")
       ->required()
       ->check(CLI::ExistingFile);
   build->add_option("--out", mb->out, "Output folder (map.png, map.json)")->required();
@@ -110,8 +111,7 @@ std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app) {
       ->check(CLI::ExistingDirectory);
   dbuild->add_option("--out", db->out, "Output sequence folder")->required();
   dbuild->add_option("--frames", db->frames, "A:B, half-open (default: all)");
-  dbuild->add_option("--params", db->params, "Simulator parameters JSON")
-      ->check(CLI::ExistingFile);
+  dbuild->add_option("--params", db->params, "Simulator parameters JSON")->check(CLI::ExistingFile);
   dbuild->add_option("--threads", db->threads, "Render threads")->capture_default_str();
   out.push_back({dbuild, [db] { return run_dataset_build(*db); }});
 

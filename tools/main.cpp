@@ -73,7 +73,8 @@ int main(int argc, char** argv) {
   embed->add_option("--threads", em.threads, "CPU threads")->capture_default_str();
 
   DemoArgs demo;
-  auto* demo_cmd = app.add_subcommand("demo", "The built-in main job: procedural world, simulated radar, report (no downloads)");
+  auto* demo_cmd = app.add_subcommand(
+      "demo", "The built-in main job: procedural world, simulated radar, report (no downloads)");
   demo_cmd->add_option("--out", demo.out, "Output folder")->capture_default_str();
   demo_cmd->add_option("--seed", demo.seed, "Random seed")->capture_default_str();
   demo_cmd->add_option("--frames", demo.frames, "Frames at 4 Hz (300 or more)")

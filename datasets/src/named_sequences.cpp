@@ -38,7 +38,8 @@ std::optional<NamedSimSequence> find_named_sim_sequence(const std::string& name)
 
 std::string named_sim_sequence_list() {
   std::string list;
-  for (const NamedSimSequence& s : named_sim_sequences()) list += (list.empty() ? "" : ", ") + s.name;
+  for (const NamedSimSequence& s : named_sim_sequences())
+    list += (list.empty() ? "" : ", ") + s.name;
   return list;
 }
 

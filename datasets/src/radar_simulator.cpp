@@ -18,7 +18,9 @@ namespace {
 constexpr uint64_t kFrameStream = 10;
 constexpr double kSweepS = 0.25;  // one revolution at 4 Hz
 
-double db_to_power(double db) { return std::pow(10.0, db / 10.0); }
+double db_to_power(double db) {
+  return std::pow(10.0, db / 10.0);
+}
 
 struct Deposit {
   int bin;
@@ -83,7 +85,8 @@ void add_range_sidelobes(cv::Mat& power, double gain, double decay_per_bin) {
   for (int a = 0; a < power.rows; ++a) {
     float* p = power.ptr<float>(a);
     float acc = 0.0f;
-    for (int j = 0; j < power.cols; ++j) fwd[j] = acc = static_cast<float>(acc * decay_per_bin) + p[j];
+    for (int j = 0; j < power.cols; ++j)
+      fwd[j] = acc = static_cast<float>(acc * decay_per_bin) + p[j];
     acc = 0.0f;
     for (int j = power.cols - 1; j >= 0; --j)
       bwd[j] = acc = static_cast<float>(acc * decay_per_bin) + p[j];
@@ -116,7 +119,9 @@ void add_azimuth_pedestal(cv::Mat& power, double gain, int halfwidth) {
   power += pedestal;
 }
 
-int floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+int floor_div(int a, int b) {
+  return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
 
 double kernel_power(int ksize, double sigma) {
   const cv::Mat k = cv::getGaussianKernel(ksize, sigma, CV_64F);
@@ -169,7 +174,8 @@ PolarScan RadarSimulator::render(int frame, const core::Pose2& pose, double t_s,
   const int tick0 = first_encoder_tick(sensor_);
   const int ticks_per_azimuth = sensor_.encoder_size / n_az;
   for (int a = 0; a < n_az; ++a) {
-    scan.azimuths_rad.push_back(encoder_to_rad(tick0 + ticks_per_azimuth * a, sensor_.encoder_size));
+    scan.azimuths_rad.push_back(
+        encoder_to_rad(tick0 + ticks_per_azimuth * a, sensor_.encoder_size));
     scan.azimuth_stamps_ns.push_back(stamp_ns + static_cast<int64_t>(a * kSweepS * 1e9 / n_az));
     scan.valid.push_back(1);
   }
@@ -179,8 +185,8 @@ PolarScan RadarSimulator::render(int frame, const core::Pose2& pose, double t_s,
   const int steps = static_cast<int>(max_range / step);
   std::vector<double> attenuation(steps);
   for (int s = 0; s < steps; ++s)
-    attenuation[s] = 1.0 / (1.0 + std::pow((s + 0.5) * step / p.attenuation_ref_m,
-                                           p.attenuation_exponent));
+    attenuation[s] =
+        1.0 / (1.0 + std::pow((s + 0.5) * step / p.attenuation_ref_m, p.attenuation_exponent));
   const double tau_structure = std::pow(p.structure_transmission, step / info.res_m);
   const double tau_vegetation = std::pow(p.vegetation_transmission, step / info.res_m);
   const double tau_car = std::pow(p.car_transmission, step / info.res_m);
@@ -228,7 +234,8 @@ PolarScan RadarSimulator::render(int frame, const core::Pose2& pose, double t_s,
         double facing = 1.0, normal = 0.0;
         if (world_.surface_normal(col, row, &normal)) {
           const double c = std::abs(std::cos(ray_world_angle - normal));
-          facing = p.incidence_floor + (1.0 - p.incidence_floor) * std::pow(c, p.incidence_exponent);
+          facing =
+              p.incidence_floor + (1.0 - p.incidence_floor) * std::pow(c, p.incidence_exponent);
         }
         reflect = p.structure_reflectivity * facing *
                   std::pow(10.0, 0.1 * p.facet_sigma_db * world_.facet_normal_draw(col, row));
@@ -253,16 +260,16 @@ PolarScan RadarSimulator::render(int frame, const core::Pose2& pose, double t_s,
     }
   }
 
-  add_azimuth_pedestal(power, db_to_power(p.azimuth_sidelobe_db),
-                       static_cast<int>(std::lround(p.azimuth_sidelobe_halfwidth_deg * M_PI /
-                                                    180.0 / d_az)));
+  add_azimuth_pedestal(
+      power, db_to_power(p.azimuth_sidelobe_db),
+      static_cast<int>(std::lround(p.azimuth_sidelobe_halfwidth_deg * M_PI / 180.0 / d_az)));
 
   // Multipath: each azimuth's returns again, weaker and further out.
   const double ghost = db_to_power(p.ghost_db);
   std::vector<float> copy(bins);
   for (int a = 0; a < n_az; ++a) {
-    const int shift = static_cast<int>(
-        rng.uniform(p.ghost_extra_range_min_m, p.ghost_extra_range_max_m) / res_b);
+    const int shift =
+        static_cast<int>(rng.uniform(p.ghost_extra_range_min_m, p.ghost_extra_range_max_m) / res_b);
     float* row = power.ptr<float>(a);
     std::copy(row, row + bins, copy.begin());
     for (int j = 0; j + shift < bins; ++j) row[j + shift] += static_cast<float>(ghost * copy[j]);
@@ -304,8 +311,10 @@ PolarScan RadarSimulator::render(int frame, const core::Pose2& pose, double t_s,
     blur_azimuth_circularly(*field, sigma_az);
   }
   // Normalised to keep the power of diffuse returns and noise (sum of squared weights 1).
-  const double kept = kernel_power(ksize, sigma_bins) *
-                      (sigma_az > 0.0 ? kernel_power(2 * static_cast<int>(std::ceil(3.0 * sigma_az)) + 1, sigma_az) : 1.0);
+  const double kept =
+      kernel_power(ksize, sigma_bins) *
+      (sigma_az > 0.0 ? kernel_power(2 * static_cast<int>(std::ceil(3.0 * sigma_az)) + 1, sigma_az)
+                      : 1.0);
   cv::Mat received = (re.mul(re) + im.mul(im)) / kept;
 
   // The sidelobe kernel sums to range_sidelobe_db (its two tails together), whatever the decay.

@@ -44,8 +44,8 @@ double energy_on_map(const PolarScan& scan, const BinWindow& w, const MapReferen
       if (row[j] == 0) continue;
       const double r = (j + 0.5) * scan.range_res_m;
       const double bx = r * fwd, by = r * left;
-      const Eigen::Vector2i cell = core::world_to_cell(ref.info, ref.pose.x + c * bx - s * by,
-                                                       ref.pose.y + s * bx + c * by);
+      const Eigen::Vector2i cell =
+          core::world_to_cell(ref.info, ref.pose.x + c * bx - s * by, ref.pose.y + s * bx + c * by);
       *total += row[j];
       if (cell.x() >= 0 && cell.y() >= 0 && cell.x() < ref.occupied.cols &&
           cell.y() < ref.occupied.rows && ref.occupied.at<uint8_t>(cell.y(), cell.x()) > 0)
@@ -85,7 +85,8 @@ RadarTextureStats compute_texture_stats(const std::vector<PolarScan>& scans,
     }
     stats.bins += static_cast<long long>(std::max(0, w.end - w.first)) * scan.azimuth_count();
   }
-  if (stats.bins == 0) throw std::invalid_argument("compute_texture_stats: the window holds no bins");
+  if (stats.bins == 0)
+    throw std::invalid_argument("compute_texture_stats: the window holds no bins");
   for (double& h : stats.histogram) h /= static_cast<double>(stats.bins);
   stats.mean_intensity = sum / static_cast<double>(stats.bins);
   stats.empty_fraction = stats.histogram[0];
@@ -179,10 +180,11 @@ nlohmann::json to_json(const TextureComparison& c) {
   j["empty_fraction_abs_diff"] = c.empty_fraction_abs_diff;
   j["azimuth_autocorr_max_abs_diff"] = c.azimuth_autocorr_max_abs_diff;
   j["range_autocorr_max_abs_diff"] = c.range_autocorr_max_abs_diff;
-  j["map_energy_ratio"] = c.map_energy_ratio ? nlohmann::json(*c.map_energy_ratio) : nlohmann::json();
-  j["pass"] = {{"histogram", c.histogram_ok}, {"empty_fraction", c.empty_ok},
+  j["map_energy_ratio"] =
+      c.map_energy_ratio ? nlohmann::json(*c.map_energy_ratio) : nlohmann::json();
+  j["pass"] = {{"histogram", c.histogram_ok},      {"empty_fraction", c.empty_ok},
                {"azimuth_autocorr", c.azimuth_ok}, {"range_autocorr", c.range_ok},
-               {"map_energy", c.map_energy_ok}, {"all", c.all_ok()}};
+               {"map_energy", c.map_energy_ok},    {"all", c.all_ok()}};
   return j;
 }
 

@@ -1,10 +1,10 @@
 #include "rall/datasets/robotcar_radar.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <stdexcept>
 #include <charconv>
+#include <cmath>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 
 #include "rall/datasets/png_file.hpp"
@@ -44,7 +44,8 @@ void write_robotcar_scan(const std::filesystem::path& png, const PolarScan& scan
                          int encoder_size) {
   const int rows = scan.azimuth_count();
   if (scan.intensities.type() != CV_8UC1 || static_cast<int>(scan.azimuths_rad.size()) != rows ||
-      (!scan.azimuth_stamps_ns.empty() && static_cast<int>(scan.azimuth_stamps_ns.size()) != rows) ||
+      (!scan.azimuth_stamps_ns.empty() &&
+       static_cast<int>(scan.azimuth_stamps_ns.size()) != rows) ||
       (!scan.valid.empty() && static_cast<int>(scan.valid.size()) != rows))
     throw std::invalid_argument("write_robotcar_scan: " + png.string() +
                                 ": per-row azimuths, stamps and flags must match the rows of an "
@@ -52,9 +53,11 @@ void write_robotcar_scan(const std::filesystem::path& png, const PolarScan& scan
   cv::Mat raw(rows, kRobotCarMetaBytes + scan.bin_count(), CV_8UC1);
   for (int i = 0; i < rows; ++i) {
     uint8_t* row = raw.ptr<uint8_t>(i);
-    const int64_t stamp_ns = scan.azimuth_stamps_ns.empty() ? scan.stamp_ns : scan.azimuth_stamps_ns[i];
+    const int64_t stamp_ns =
+        scan.azimuth_stamps_ns.empty() ? scan.stamp_ns : scan.azimuth_stamps_ns[i];
     write_le(row, static_cast<uint64_t>(stamp_ns / 1000), 8);
-    const long ticks = std::lround(scan.azimuths_rad[i] / (2.0 * M_PI) * encoder_size) % encoder_size;
+    const long ticks =
+        std::lround(scan.azimuths_rad[i] / (2.0 * M_PI) * encoder_size) % encoder_size;
     write_le(row + 8, static_cast<uint64_t>(ticks), 2);
     row[10] = scan.valid.empty() || scan.valid[i] ? 255 : 0;
     std::copy(scan.intensities.ptr<uint8_t>(i), scan.intensities.ptr<uint8_t>(i) + scan.bin_count(),

@@ -49,7 +49,8 @@ std::vector<std::pair<int64_t, fs::path>> list_numbered_pngs(const fs::path& fol
       metrics::throw_input_error(entry.path().string(), 0, "a radar file name must be a timestamp");
     files.emplace_back(stamp, entry.path());
   }
-  if (files.empty()) metrics::throw_input_error(folder.string(), 0, "no radar scans (.png) in the folder");
+  if (files.empty())
+    metrics::throw_input_error(folder.string(), 0, "no radar scans (.png) in the folder");
   std::sort(files.begin(), files.end());
   return files;
 }
@@ -88,7 +89,8 @@ Sequence Sequence::open(const fs::path& dir) {
   auto need = [&](std::size_t available, const fs::path& what) {
     if (available < first + n)
       metrics::throw_input_error(what.string(), 0,
-                                 "holds " + std::to_string(available) + " frames; sequence.json asks for " +
+                                 "holds " + std::to_string(available) +
+                                     " frames; sequence.json asks for " +
                                      std::to_string(first + n) + " (first_frame + num_frames)");
   };
 
@@ -155,7 +157,9 @@ std::vector<core::Pose2> Sequence::gt_poses() const {
   return poses;
 }
 
-fs::path Sequence::map_json() const { return resolve(dir_, description_.map); }
+fs::path Sequence::map_json() const {
+  return resolve(dir_, description_.map);
+}
 
 PolarScan Sequence::scan(std::size_t i) const {
   const SequenceFrame& f = frames_.at(i);
@@ -175,10 +179,12 @@ PolarScan Sequence::scan(std::size_t i) const {
     od->route = read_pose2_file(resolve(dir_, description_.sim_route));
     od->world = std::make_unique<SimWorld>(od->map, od->info, od->route, od->params,
                                            *description_.sim_seed);
-    od->simulator = std::make_unique<RadarSimulator>(*od->world, sensor, od->params, *description_.sim_seed);
+    od->simulator =
+        std::make_unique<RadarSimulator>(*od->world, sensor, od->params, *description_.sim_seed);
     on_demand_ = std::move(od);
   }
-  const int route_frame = description_.sim_route_first + description_.first_frame + static_cast<int>(i);
+  const int route_frame =
+      description_.sim_route_first + description_.first_frame + static_cast<int>(i);
   if (route_frame >= static_cast<int>(on_demand_->route.size()))
     metrics::throw_input_error(resolve(dir_, description_.sim_route).string(), 0,
                                "has no pose for frame " + std::to_string(route_frame));

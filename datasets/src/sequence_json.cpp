@@ -66,7 +66,8 @@ class Reader {
   std::vector<double> numbers(const std::string& key, std::size_t n) {
     const nlohmann::json* v = find(key, false);
     if (!v) return {};
-    if (!v->is_array() || v->size() != n) fail(key, "must be an array of " + std::to_string(n) + " numbers");
+    if (!v->is_array() || v->size() != n)
+      fail(key, "must be an array of " + std::to_string(n) + " numbers");
     std::vector<double> out;
     for (const auto& x : *v) {
       if (!x.is_number()) fail(key, "must hold numbers only");
@@ -156,7 +157,9 @@ SequenceDescription sequence_description_from_json(const nlohmann::json& j,
 
 SequenceDescription read_sequence_json(const std::filesystem::path& path) {
   std::ifstream in(path);
-  if (!in) metrics::throw_input_error(path.string(), 0, "cannot open (a sequence folder needs sequence.json)");
+  if (!in)
+    metrics::throw_input_error(path.string(), 0,
+                               "cannot open (a sequence folder needs sequence.json)");
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);

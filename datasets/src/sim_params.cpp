@@ -13,7 +13,7 @@ namespace {
 
 struct Field {
   const char* key;
-  double RadarSimParams::* member;
+  double RadarSimParams::*member;
 };
 
 // One table drives writing, reading and validation, so no key can be forgotten in one of them.

@@ -39,8 +39,8 @@ core::Pose2 Route::at(double s_m) const {
   s_m = std::clamp(s_m, 0.0, length_m());
   const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), s_m);
   const std::size_t i = std::min<std::size_t>(
-      poses_.size() - 2, static_cast<std::size_t>(std::max<std::ptrdiff_t>(
-                             0, (it - cumulative_.begin()) - 1)));
+      poses_.size() - 2,
+      static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, (it - cumulative_.begin()) - 1)));
   const double span = cumulative_[i + 1] - cumulative_[i];
   const double f = span > 0.0 ? (s_m - cumulative_[i]) / span : 0.0;
   const core::Pose2& a = poses_[i];

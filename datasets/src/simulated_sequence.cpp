@@ -31,7 +31,8 @@ int64_t last_azimuth_ns(int64_t first_ns, int azimuths) {
 
 fs::path scan_path(const fs::path& dir, const std::string& layout, int64_t first_ns, int azimuths) {
   if (layout == "robotcar") return dir / "radar" / (std::to_string(first_ns / 1000) + ".png");
-  return dir / "sensor_data/radar/polar" / (std::to_string(last_azimuth_ns(first_ns, azimuths)) + ".png");
+  return dir / "sensor_data/radar/polar" /
+         (std::to_string(last_azimuth_ns(first_ns, azimuths)) + ".png");
 }
 
 std::string format(const char* fmt, double a, double b, double c) {
@@ -41,9 +42,10 @@ std::string format(const char* fmt, double a, double b, double c) {
 }
 
 void write_robotcar_side_files(const SimulationRequest& r, const fs::path& dir) {
-  std::string stamps, csv =
-      "source_timestamp,destination_timestamp,x,y,z,roll,pitch,yaw,source_radar_timestamp,"
-      "destination_radar_timestamp\n";
+  std::string stamps,
+      csv =
+          "source_timestamp,destination_timestamp,x,y,z,roll,pitch,yaw,source_radar_timestamp,"
+          "destination_radar_timestamp\n";
   for (int f = r.first; f < r.end; ++f) {
     const int64_t us = first_azimuth_ns(f, r.params.frame_period_s) / 1000;
     stamps += std::to_string(us) + " 1\n";
@@ -154,8 +156,10 @@ SimulationSummary write_simulated_sequence(const SimulationRequest& r, const fs:
       if (!fs::exists(path)) {
         const PolarScan scan =
             render_as_written(simulator, f, r.route[f], r.params.frame_period_s, r.layout);
-        if (r.layout == "robotcar") write_robotcar_scan(path, scan, r.sensor.encoder_size);
-        else write_mulran_polar_png(path, scan);
+        if (r.layout == "robotcar")
+          write_robotcar_scan(path, scan, r.sensor.encoder_size);
+        else
+          write_mulran_polar_png(path, scan);
         ++rendered;
       }
       const int d = ++done;
@@ -173,10 +177,13 @@ SimulationSummary write_simulated_sequence(const SimulationRequest& r, const fs:
 
   write_pose2_file(dir / "route.txt", r.route);
   if (!r.odometry.empty())
-    write_odometry_steps_file(dir / "odom.txt", std::vector<core::Pose2>(r.odometry.begin() + r.first,
-                                                                         r.odometry.begin() + r.end - 1));
-  if (r.layout == "robotcar") write_robotcar_side_files(r, dir);
-  else write_mulran_side_files(r, dir);
+    write_odometry_steps_file(
+        dir / "odom.txt",
+        std::vector<core::Pose2>(r.odometry.begin() + r.first, r.odometry.begin() + r.end - 1));
+  if (r.layout == "robotcar")
+    write_robotcar_side_files(r, dir);
+  else
+    write_mulran_side_files(r, dir);
   write_sequence_json(dir / "sequence.json", describe(r, dir));
   return summary;
 }

@@ -84,9 +84,12 @@ TEST(RadarSimulator, FrameBytesDependOnlyOnSeedAndFrame) {
   EXPECT_EQ(cv::norm(a.intensities, b.intensities, cv::NORM_INF), 0.0);
   const datasets::SimWorld world2(f.map, f.info, f.route, params, 11);
   const datasets::RadarSimulator again(world2, datasets::cir204h(), params, 11);
-  EXPECT_EQ(cv::norm(a.intensities, again.render(5, f.route[5], 1.25, 0).intensities, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(a.intensities, again.render(5, f.route[5], 1.25, 0).intensities, cv::NORM_INF),
+            0.0);
   const datasets::RadarSimulator other_seed(world2, datasets::cir204h(), params, 12);
-  EXPECT_GT(cv::norm(a.intensities, other_seed.render(5, f.route[5], 1.25, 0).intensities, cv::NORM_L1), 0.0);
+  EXPECT_GT(
+      cv::norm(a.intensities, other_seed.render(5, f.route[5], 1.25, 0).intensities, cv::NORM_L1),
+      0.0);
   const auto other_frame = sim.render(6, f.route[5], 1.25, 0);
   EXPECT_GT(cv::norm(a.intensities, other_frame.intensities, cv::NORM_L1), 0.0);
 }

@@ -90,9 +90,8 @@ TEST(SimulatedSequence, RobotCarRowsFollowThePublishedLayout) {
   int flag = 0;
   stamps >> first_us >> flag;
   EXPECT_EQ(flag, 1);
-  const cv::Mat raw =
-      cv::imread((root / "seq/radar" / (std::to_string(first_us) + ".png")).string(),
-                 cv::IMREAD_UNCHANGED);
+  const cv::Mat raw = cv::imread(
+      (root / "seq/radar" / (std::to_string(first_us) + ".png")).string(), cv::IMREAD_UNCHANGED);
   ASSERT_EQ(raw.type(), CV_8UC1);
   ASSERT_EQ(raw.cols, 11 + 3768);
   ASSERT_EQ(raw.rows, 400);

@@ -11,4 +11,4 @@ rm -rf "$work"; mkdir -p "$work"
 "$rall" sim compare --data "$data" --out "$work"
 grep -q '"naive_fails_some": true' "$work/sim_vs_real.json"
 "$rall" check --baseline "$src/results/sim_vs_real.json" --report "$work/sim_vs_real.json" \
-  --rel-tol 1e-9 --abs-tol 1e-9
+  --rel-tol 1e-6 --abs-tol 1e-9

@@ -83,8 +83,8 @@ int run_demo(const DemoArgs& args) {
     sample.push_back(sequence.scan(i));
   nlohmann::json texture = datasets::to_json(datasets::compute_texture_stats(sample, {}));
   texture.erase("histogram");
-  report["radar"] = {{"sensor", "cts350x"}, {"frames", sequence.size()},
-                     {"texture_of_sampled_frames", texture}};
+  report["radar"] = {
+      {"sensor", "cts350x"}, {"frames", sequence.size()}, {"texture_of_sampled_frames", texture}};
   report["world"] = {{"seed", args.seed},
                      {"loop_length_m", world.loop_length_m},
                      {"world_size_m", world.world_size_m}};
@@ -95,22 +95,23 @@ int run_demo(const DemoArgs& args) {
   core::MapInfo info = core::read_map_json(sequence.map_json());
   const cv::Mat map = core::load_map_image(info);
   const cv::Mat tracks = draw_tracks_on_map(
-      map, info, {{"ground truth", gt, {40, 160, 40}}, {"odometry (drifting)", odom, {40, 40, 220}}},
+      map, info,
+      {{"ground truth", gt, {40, 160, 40}}, {"odometry (drifting)", odom, {40, 40, 220}}},
       "rall demo: procedural world, simulated radar (not real data)");
   datasets::CartesianGrid grid;
   grid.size_px = tracks.rows;
   grid.res_m = 0.25;
   const std::size_t shown = sequence.size() / 3;
-  const cv::Mat radar = overlay_radar_on_map(datasets::polar_to_cartesian(sequence.scan(shown), grid),
-                                             map, info, gt[shown],
-                                             grid.res_m, "frame " + std::to_string(shown) +
-                                                             ": simulated radar (orange) on the map (blue)");
+  const cv::Mat radar = overlay_radar_on_map(
+      datasets::polar_to_cartesian(sequence.scan(shown), grid), map, info, gt[shown], grid.res_m,
+      "frame " + std::to_string(shown) + ": simulated radar (orange) on the map (blue)");
   cv::Mat picture;
   cv::hconcat(std::vector<cv::Mat>{tracks, radar}, picture);
   datasets::write_png_atomically(out / "demo.png", picture);
 
   print_summary(std::cout, report);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const double s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   std::printf("wrote %s, %s, world/, sequence/ in %.0f s (radar_source: simulated)\n",
               (out / "report.json").c_str(), (out / "demo.png").c_str(), s);
   return 0;

@@ -55,17 +55,16 @@ std::function<void(int, int)> progress_line(const std::string& label) {
     const double s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double rate = done / std::max(s, 1e-9);
-    std::fprintf(stderr, "\r%s: frame %d / %d, %.1f frames/s, ETA %.0f s   ", label.c_str(),
-                 done, total, rate, (total - done) / std::max(rate, 1e-9));
+    std::fprintf(stderr, "\r%s: frame %d / %d, %.1f frames/s, ETA %.0f s   ", label.c_str(), done,
+                 total, rate, (total - done) / std::max(rate, 1e-9));
     if (done == total) std::fprintf(stderr, "\n");
   };
 }
 
 int simulate(datasets::SimulationRequest request, const fs::path& out) {
   std::cout << "rall simulate: " << request.name << ", " << request.sensor.name << " in the "
-            << request.layout << " layout, frames " << request.first << ":" << request.end
-            << " of " << request.route.size() << ", seed " << request.seed << " -> "
-            << out.string() << "\n";
+            << request.layout << " layout, frames " << request.first << ":" << request.end << " of "
+            << request.route.size() << ", seed " << request.seed << " -> " << out.string() << "\n";
   request.progress = progress_line("simulate");
   const auto summary = datasets::write_simulated_sequence(request, out);
   std::cout << "rendered " << summary.rendered << " frames, kept " << summary.kept
@@ -115,7 +114,8 @@ int run_dataset_build(const DatasetBuildArgs& args) {
   r.route_file = release / named->release.gt;
   r.route = datasets::read_pose2_file(r.route_file);
   r.odometry = datasets::read_odometry_steps_file(release / named->release.odom);
-  const int usable = std::min(static_cast<int>(r.route.size()), static_cast<int>(r.odometry.size()) + 1);
+  const int usable =
+      std::min(static_cast<int>(r.route.size()), static_cast<int>(r.odometry.size()) + 1);
   r.route.resize(usable);
   r.sensor = sensor_by_name(named->sensor);
   r.layout = named->layout;
@@ -123,7 +123,7 @@ int run_dataset_build(const DatasetBuildArgs& args) {
   r.seed = named->seed;
   r.params = load_sim_params(args.params);
   r.threads = args.threads;
-  const double mb_per_frame = named->layout == "robotcar" ? 0.55 : 0.5;
+  const double mb_per_frame = 0.45;  // measured on simulated frames of both layouts
   std::cout << "rall dataset build: " << named->name << " from " << named->release.name
             << (named->release.training_only ? " (training only)" : "") << ", about "
             << static_cast<int>((r.end - r.first) * mb_per_frame) << " MB of radar PNGs\n";

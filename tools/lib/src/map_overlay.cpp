@@ -22,9 +22,10 @@ cv::Mat draw_tracks_on_map(const cv::Mat& map, const core::MapInfo& info,
       r1 = std::max(r1, px.y());
     }
   const double margin = margin_m / info.res_m;
-  const cv::Rect window = cv::Rect(cv::Point(static_cast<int>(c0 - margin), static_cast<int>(r0 - margin)),
-                                   cv::Point(static_cast<int>(c1 + margin), static_cast<int>(r1 + margin))) &
-                          cv::Rect(0, 0, map.cols, map.rows);
+  const cv::Rect window =
+      cv::Rect(cv::Point(static_cast<int>(c0 - margin), static_cast<int>(r0 - margin)),
+               cv::Point(static_cast<int>(c1 + margin), static_cast<int>(r1 + margin))) &
+      cv::Rect(0, 0, map.cols, map.rows);
   const double scale = static_cast<double>(size_px) / std::max(window.width, window.height);
   cv::Mat gray, canvas;
   cv::resize(map(window), gray, cv::Size(), scale, scale, cv::INTER_AREA);
@@ -55,8 +56,8 @@ cv::Mat draw_tracks_on_map(const cv::Mat& map, const core::MapInfo& info,
 
 cv::Mat overlay_radar_on_map(const cv::Mat& radar, const cv::Mat& map, const core::MapInfo& info,
                              const core::Pose2& pose, double res_m, const std::string& title) {
-  const auto crop = core::crop_map(map, info, pose, radar.rows, radar.cols, res_m,
-                                   core::Sampling::kNearest);
+  const auto crop =
+      core::crop_map(map, info, pose, radar.rows, radar.cols, res_m, core::Sampling::kNearest);
   cv::Mat r, m;
   // Drop the noise floor (levels below 25) and stretch: Navtech levels rarely pass 128.
   radar.convertTo(r, CV_8UC1, 3.0, -75.0);

@@ -30,7 +30,8 @@ struct Place {
 };
 
 fs::path require(const fs::path& path) {
-  if (!fs::exists(path)) metrics::throw_input_error(path.string(), 0, "missing (sim-vs-real input)");
+  if (!fs::exists(path))
+    metrics::throw_input_error(path.string(), 0, "missing (sim-vs-real input)");
   return path;
 }
 
@@ -81,8 +82,10 @@ nlohmann::json compare_block(const Side& real, const Side& sim, const Side& naiv
   j["simulated"]["radar_source"] = "simulated";
   j["naive_map_as_radar"] = datasets::to_json(naive_stats);
   j["naive_map_as_radar"]["radar_source"] = "simulated";
-  j["simulated_vs_real"] = datasets::to_json(datasets::compare_texture(real_stats, sim_stats, thresholds));
-  j["naive_vs_real"] = datasets::to_json(datasets::compare_texture(real_stats, naive_stats, thresholds));
+  j["simulated_vs_real"] =
+      datasets::to_json(datasets::compare_texture(real_stats, sim_stats, thresholds));
+  j["naive_vs_real"] =
+      datasets::to_json(datasets::compare_texture(real_stats, naive_stats, thresholds));
   return j;
 }
 
@@ -122,7 +125,9 @@ Block build_block(const std::vector<datasets::PolarScan>& real_scans,
   return b;
 }
 
-nlohmann::json pose_json(const core::Pose2& p) { return {p.x, p.y, p.theta}; }
+nlohmann::json pose_json(const core::Pose2& p) {
+  return {p.x, p.y, p.theta};
+}
 
 }  // namespace
 
@@ -139,8 +144,11 @@ SimVsRealResult compare_sim_with_real(const SimVsRealOptions& options) {
   std::vector<datasets::PolarScan> mulran_real, oxford_real;
 
   {  // MulRan: the ray sample at DCC-01 frame 0, pose refined on the DCC map.
-    const Place place{"mulran", "laser_map_dcc.png", "gt_poses/MulRan/pose_dcc_01.txt",
-                      {-200, 600, -200, 600}, 0};
+    const Place place{"mulran",
+                      "laser_map_dcc.png",
+                      "gt_poses/MulRan/pose_dcc_01.txt",
+                      {-200, 600, -200, 600},
+                      0};
     const LoadedMap map = load_map(release, place);
     const auto route = datasets::read_pose2_file(require(release / place.gt_file));
     const auto scan = datasets::read_mulran_ray_csv(
@@ -150,15 +158,21 @@ SimVsRealResult compare_sim_with_real(const SimVsRealOptions& options) {
     Block b = build_block({scan}, {aligned.pose}, map, route, datasets::cir204h(), options);
     nlohmann::json j = compare_block(b.real, b.sim, b.naive, thresholds);
     j["sensor"] = "cir204h";
-    j["place"] = {{"gt_file", place.gt_file}, {"gt_line", 0}, {"pose_refined", pose_json(aligned.pose)},
-                  {"refine_offset", pose_json(aligned.offset)}, {"zncc", aligned.zncc}};
+    j["place"] = {{"gt_file", place.gt_file},
+                  {"gt_line", 0},
+                  {"pose_refined", pose_json(aligned.pose)},
+                  {"refine_offset", pose_json(aligned.offset)},
+                  {"zncc", aligned.zncc}};
     result.report["mulran"] = j;
     rows.push_back(b.row);
   }
   {  // Oxford: the eleven sample scans, the first placed at Oxford-02 frame 4379 and refined,
      // the rest chained with the sample's GT radar odometry.
-    const Place place{"oxford", "oxford_laser_map.png", "gt_poses/RobotCar/pose_xy_02.txt",
-                      {-800, 1200, -500, 1500}, 4379};
+    const Place place{"oxford",
+                      "oxford_laser_map.png",
+                      "gt_poses/RobotCar/pose_xy_02.txt",
+                      {-800, 1200, -500, 1500},
+                      4379};
     const LoadedMap map = load_map(release, place);
     const auto route = datasets::read_pose2_file(require(release / place.gt_file));
     const fs::path sample = options.data / "robotcar-sample";
@@ -179,9 +193,11 @@ SimVsRealResult compare_sim_with_real(const SimVsRealOptions& options) {
     nlohmann::json j = compare_block(b.real, b.sim, b.naive, thresholds);
     j["sensor"] = "cts350x";
     j["scans"] = scans.size();
-    j["place"] = {{"gt_file", place.gt_file}, {"gt_line", place.gt_line},
+    j["place"] = {{"gt_file", place.gt_file},
+                  {"gt_line", place.gt_line},
                   {"pose_refined", pose_json(aligned.pose)},
-                  {"refine_offset", pose_json(aligned.offset)}, {"zncc", aligned.zncc}};
+                  {"refine_offset", pose_json(aligned.offset)},
+                  {"zncc", aligned.zncc}};
     result.report["oxford"] = j;
     rows.push_back(b.row);
   }
@@ -192,12 +208,13 @@ SimVsRealResult compare_sim_with_real(const SimVsRealOptions& options) {
     result.report["real_vs_real"]["oxford_first5_vs_rest"] = datasets::to_json(
         datasets::compare_texture(datasets::compute_texture_stats(first, window),
                                   datasets::compute_texture_stats(rest, window), thresholds));
-    result.report["real_vs_real"]["oxford_vs_mulran"] = datasets::to_json(
-        datasets::compare_texture(datasets::compute_texture_stats(oxford_real, window),
-                                  datasets::compute_texture_stats(mulran_real, window), thresholds));
+    result.report["real_vs_real"]["oxford_vs_mulran"] = datasets::to_json(datasets::compare_texture(
+        datasets::compute_texture_stats(oxford_real, window),
+        datasets::compute_texture_stats(mulran_real, window), thresholds));
   }
-  result.report["all_pass"] = result.report["mulran"]["simulated_vs_real"]["pass"]["all"].get<bool>() &&
-                              result.report["oxford"]["simulated_vs_real"]["pass"]["all"].get<bool>();
+  result.report["all_pass"] =
+      result.report["mulran"]["simulated_vs_real"]["pass"]["all"].get<bool>() &&
+      result.report["oxford"]["simulated_vs_real"]["pass"]["all"].get<bool>();
   result.report["naive_fails_some"] =
       !result.report["mulran"]["naive_vs_real"]["pass"]["all"].get<bool>() &&
       !result.report["oxford"]["naive_vs_real"]["pass"]["all"].get<bool>();

@@ -11,19 +11,19 @@
 namespace rall::datasets {
 
 struct AlignmentSearch {
-  double range_m = 4.0;     // +- in x and y (body frame)
+  double range_m = 4.0;  // +- in x and y (body frame)
   double step_m = 0.5;
-  double range_deg = 6.0;   // +- in heading
+  double range_deg = 6.0;  // +- in heading
   double step_deg = 1.5;
-  int image_px = 256;       // cartesian comparison images
+  int image_px = 256;  // cartesian comparison images
   double res_m = 0.25;
-  int floor_level = 60;     // scan levels at or below this are dropped (the noise floor)
+  int floor_level = 60;  // scan levels at or below this are dropped (the noise floor)
 };
 
 struct AlignmentResult {
-  core::Pose2 pose;      // the refined pose: start ⊕ (dx, dy, dtheta)
-  core::Pose2 offset;    // (dx, dy, dtheta) in the start pose's frame
-  double zncc = 0.0;     // at the refined pose
+  core::Pose2 pose;    // the refined pose: start ⊕ (dx, dy, dtheta)
+  core::Pose2 offset;  // (dx, dy, dtheta) in the start pose's frame
+  double zncc = 0.0;   // at the refined pose
   double zncc_start = 0.0;
 };
 

@@ -81,7 +81,9 @@ struct TextureComparison {
   std::optional<double> map_energy_ratio;  // max(sim / real, real / sim)
   bool histogram_ok = false, empty_ok = false, azimuth_ok = false, range_ok = false;
   bool map_energy_ok = false;  // true when neither side has a map figure
-  bool all_ok() const { return histogram_ok && empty_ok && azimuth_ok && range_ok && map_energy_ok; }
+  bool all_ok() const {
+    return histogram_ok && empty_ok && azimuth_ok && range_ok && map_energy_ok;
+  }
 };
 
 TextureComparison compare_texture(const RadarTextureStats& real, const RadarTextureStats& other,

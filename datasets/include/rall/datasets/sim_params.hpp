@@ -11,7 +11,7 @@ namespace rall::datasets {
 struct RadarSimParams {
   // Beam: a Gaussian main lobe across azimuth, plus a flat sidelobe pedestal.
   double beam_width_deg = 1.56;  // main-lobe FWHM
-  int subrays_per_azimuth = 4;  // rays traced per azimuth step
+  int subrays_per_azimuth = 4;   // rays traced per azimuth step
   double azimuth_sidelobe_db = -67.4;
   double azimuth_sidelobe_halfwidth_deg = 8.0;
   // Range response: Gaussian amplitude PSF and exponentially decaying power sidelobes.
@@ -32,7 +32,7 @@ struct RadarSimParams {
   double structure_transmission = 0.142;  // power passing one map cell of structure
   double facet_sigma_db = 14.7;           // cell-to-cell spread of structure reflectivity
   double incidence_exponent = 3.49;       // reflectivity * |cos(incidence)|^exponent on edges
-  double incidence_floor = 0.01;         // diffuse share that no angle removes
+  double incidence_floor = 0.01;          // diffuse share that no angle removes
   double vegetation_reflectivity = 0.01;
   double vegetation_transmission = 0.85;
   double car_reflectivity = 3.0;

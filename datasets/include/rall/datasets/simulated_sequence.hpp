@@ -32,13 +32,13 @@ PolarScan render_as_written(const RadarSimulator& simulator, int route_frame,
 
 struct SimulationRequest {
   std::string name;
-  std::filesystem::path map_json;    // the map the world is built from (absolute or relative)
-  std::filesystem::path route_file;  // the full GT route, x y theta per line, map frame
-  std::vector<core::Pose2> route;    // its poses
-  std::vector<core::Pose2> odometry; // release steps along the route (may be empty)
+  std::filesystem::path map_json;     // the map the world is built from (absolute or relative)
+  std::filesystem::path route_file;   // the full GT route, x y theta per line, map frame
+  std::vector<core::Pose2> route;     // its poses
+  std::vector<core::Pose2> odometry;  // release steps along the route (may be empty)
   RadarSensor sensor;
-  std::string layout = "robotcar";   // robotcar | mulran
-  int first = 0, end = 0;            // route frames [first, end)
+  std::string layout = "robotcar";  // robotcar | mulran
+  int first = 0, end = 0;           // route frames [first, end)
   uint64_t seed = 1;
   RadarSimParams params;
   int threads = 2;
