@@ -1,17 +1,15 @@
 #pragma once
-// The world generator's own random numbers: xoshiro256** seeded by splitmix64, with uniform and
-// normal draws written out here, so a seed gives the same world on every standard library.
+// The world generator's random numbers: the simulator's generator (sim_random.hpp) per named
+// stream, with the uniform, normal and Poisson draws the generator uses, so a seed gives the same
+// world on every standard library.
 #include <cmath>
 #include <cstdint>
 
+#include "rall/datasets/sim_random.hpp"
+
 namespace rall::datasets::world {
 
-inline std::uint64_t splitmix64(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
+using rall::datasets::splitmix64;
 
 // A stateless hash of up to three integers and a seed to [0, 1): value noise, per-cell draws.
 inline double hash_unit(std::uint64_t seed, std::int64_t a, std::int64_t b = 0,
@@ -37,22 +35,11 @@ enum class Stream : std::uint64_t {
 
 class Rng {
  public:
-  Rng(std::uint64_t seed, Stream stream) {
-    std::uint64_t sm = seed ^ (static_cast<std::uint64_t>(stream) * 0x9E3779B97F4A7C15ull);
-    for (auto& word : s_) word = splitmix64(sm);
-  }
+  // The simulator's generator (the same xoshiro256** seeded by splitmix64), on its own stream.
+  Rng(std::uint64_t seed, Stream stream)
+      : core_(seed ^ (static_cast<std::uint64_t>(stream) * 0x9E3779B97F4A7C15ull)) {}
 
-  std::uint64_t next() {
-    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-    const std::uint64_t t = s_[1] << 17;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = rotl(s_[3], 45);
-    return result;
-  }
+  std::uint64_t next() { return core_.next(); }
 
   double unit() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
   double uniform(double lo, double hi) { return lo + (hi - lo) * unit(); }
@@ -91,8 +78,7 @@ class Rng {
   }
 
  private:
-  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  std::uint64_t s_[4];
+  SimRandom core_;
   double spare_ = 0.0;
   bool has_spare_ = false;
 };
