@@ -115,6 +115,25 @@ std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app) {
   dbuild->add_option("--threads", db->threads, "Render threads")->capture_default_str();
   out.push_back({dbuild, [db] { return run_dataset_build(*db); }});
 
+  auto dn = std::make_shared<DatasetInitArgs>();
+  auto* dinit = dataset->add_subcommand(
+      "init", "Write sequence.json for a real RobotCar or MulRan download (which stays read-only)");
+  dinit->add_option("data", dn->data, "The download's sequence folder")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  dinit->add_option("--layout", dn->layout, "robotcar | mulran")
+      ->required()
+      ->check(CLI::IsMember({"robotcar", "mulran"}));
+  dinit->add_option("--map", dn->map, "map.json of the prior map")
+      ->required()
+      ->check(CLI::ExistingFile);
+  dinit->add_option("--name", dn->name, "Sequence name (default: the folder's)");
+  dinit->add_option("--gt-to-map", dn->gt_to_map, "X Y THETA: the GT frame on the map")
+      ->expected(3);
+  dinit->add_option("--utm-origin", dn->utm_origin, "E N subtracted from MulRan UTM")->expected(2);
+  dinit->add_option("--out", dn->out, "Folder for sequence.json (default: the download's)");
+  out.push_back({dinit, [dn] { return run_dataset_init(*dn); }});
+
   auto di = std::make_shared<DatasetInfoArgs>();
   auto* dinfo = dataset->add_subcommand("info", "Summarise a sequence folder (its sequence.json)");
   dinfo->add_option("dir", di->dir, "Sequence folder")->required()->check(CLI::ExistingDirectory);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <stdexcept>
 
 #include "rall/datasets/mulran_global_pose.hpp"
 #include "rall/datasets/mulran_radar.hpp"
@@ -83,7 +84,8 @@ Sequence Sequence::open(const fs::path& dir) {
   s.dir_ = dir;
   s.description_ = read_sequence_json(dir / "sequence.json");
   const SequenceDescription& d = s.description_;
-  const fs::path gt_path = resolve(dir, d.gt_file);
+  const fs::path root = d.data_dir.empty() ? dir : resolve(dir, d.data_dir);
+  const fs::path gt_path = resolve(root, d.gt_file);
   const std::size_t first = static_cast<std::size_t>(d.first_frame);
   const std::size_t n = static_cast<std::size_t>(d.num_frames);
   auto need = [&](std::size_t available, const fs::path& what) {
@@ -96,10 +98,10 @@ Sequence Sequence::open(const fs::path& dir) {
 
   std::vector<std::pair<int64_t, fs::path>> radar;  // stamp in the layout's unit, file
   if (d.layout == "robotcar") {
-    for (const auto& st : read_robotcar_timestamps(dir / "radar.timestamps"))
-      radar.emplace_back(st.stamp_us, dir / "radar" / (std::to_string(st.stamp_us) + ".png"));
+    for (const auto& st : read_robotcar_timestamps(root / "radar.timestamps"))
+      radar.emplace_back(st.stamp_us, root / "radar" / (std::to_string(st.stamp_us) + ".png"));
   } else if (d.layout == "mulran") {
-    radar = list_numbered_pngs(dir / "sensor_data/radar/polar");
+    radar = list_numbered_pngs(root / "sensor_data/radar/polar");
   }
 
   std::vector<core::Pose2> gt;
@@ -109,7 +111,7 @@ Sequence Sequence::open(const fs::path& dir) {
     gt = std::vector<core::Pose2>(gt.begin() + first, gt.begin() + first + n);
     for (core::Pose2& p : gt) p = core::compose(d.gt_to_map, p);
   } else if (d.gt_format == "robotcar-radar-odometry") {
-    need(radar.size(), dir / "radar.timestamps");
+    need(radar.size(), root / "radar.timestamps");
     std::vector<int64_t> stamps;
     for (std::size_t i = first; i < first + n; ++i) stamps.push_back(radar[i].first);
     const auto chain =
@@ -120,7 +122,7 @@ Sequence Sequence::open(const fs::path& dir) {
                                      std::to_string(n) + " scans into a trajectory");
     gt = chain.poses;
   } else {  // mulran-global-pose
-    need(radar.size(), dir / "sensor_data/radar/polar");
+    need(radar.size(), root / "sensor_data/radar/polar");
     std::optional<Eigen::Vector2d> origin;
     if (d.utm_origin_m) origin = Eigen::Vector2d((*d.utm_origin_m)[0], (*d.utm_origin_m)[1]);
     const MulRanGlobalPoses poses = read_mulran_global_pose(gt_path, origin);
@@ -140,7 +142,7 @@ Sequence Sequence::open(const fs::path& dir) {
   }
 
   if (!d.odom_file.empty()) {
-    const fs::path odom = resolve(dir, d.odom_file);
+    const fs::path odom = resolve(root, d.odom_file);
     const std::vector<core::Pose2> steps = read_odometry_steps_file(odom);
     if (n > 0 && steps.size() < first + n - 1)
       metrics::throw_input_error(odom.string(), 0,
@@ -149,6 +151,36 @@ Sequence Sequence::open(const fs::path& dir) {
     if (n > 0) s.odometry_.assign(steps.begin() + first, steps.begin() + first + n - 1);
   }
   return s;
+}
+
+SequenceDescription describe_real_sequence(const fs::path& data_dir, const std::string& layout,
+                                           const std::string& map_json, const std::string& name) {
+  SequenceDescription d;
+  d.name = name;
+  d.layout = layout;
+  d.map = map_json;
+  d.data_dir = fs::absolute(data_dir).lexically_normal().string();
+  d.radar_source = "real";
+  if (layout == "robotcar") {
+    d.sensor = "cts350x";
+    d.range_res_m = cts350x().range_res_m;
+    d.gt_file = "gt/radar_odometry.csv";
+    d.gt_format = "robotcar-radar-odometry";
+    d.num_frames = static_cast<int>(read_robotcar_timestamps(data_dir / "radar.timestamps").size());
+  } else if (layout == "mulran") {
+    d.sensor = "cir204h";
+    d.range_res_m = cir204h().range_res_m;
+    d.gt_file = "global_pose.csv";
+    d.gt_format = "mulran-global-pose";
+    d.num_frames =
+        static_cast<int>(list_numbered_pngs(data_dir / "sensor_data/radar/polar").size());
+  } else {
+    throw std::invalid_argument("describe_real_sequence: layout must be robotcar or mulran, got '" +
+                                layout + "'");
+  }
+  if (!fs::exists(data_dir / d.gt_file))
+    metrics::throw_input_error((data_dir / d.gt_file).string(), 0, "missing GT of the layout");
+  return d;
 }
 
 std::vector<core::Pose2> Sequence::gt_poses() const {

@@ -2,6 +2,7 @@
 // sequence.json; on-demand rendering gives the written bytes; sequence.json is strict.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include <opencv2/imgcodecs.hpp>
@@ -10,6 +11,7 @@
 #include "rall/datasets/sequence.hpp"
 #include "rall/datasets/simulated_sequence.hpp"
 #include "rall/metrics/input_error.hpp"
+#include "shared_data.hpp"
 #include "sim_fixture.hpp"
 
 namespace {
@@ -103,6 +105,33 @@ TEST(SimulatedSequence, RobotCarRowsFollowThePublishedLayout) {
     EXPECT_EQ(b[8] | (b[9] << 8), 13 + 14 * row) << row;
     EXPECT_EQ(b[10], 255);
   }
+}
+
+// The real RobotCar sample through the same Sequence, its sequence.json kept outside the
+// read-only download.
+TEST(RealSequence, RobotCarSampleOpensThroughSequenceJson) {
+  RALL_REQUIRE_SHARED_DATA(sample, "robotcar-sample");
+  const fs::path dir = fs::temp_directory_path() / "rall_seq_real_robotcar";
+  fs::remove_all(dir);
+  const auto f = test::make_sim_fixture(dir / "world");
+  datasets::SequenceDescription d =
+      datasets::describe_real_sequence(sample, "robotcar", f.map_json.string(), "sample");
+  d.gt_to_map = {10.0, 5.0, 0.5};
+  datasets::write_sequence_json(dir / "sequence.json", d);
+  const datasets::Sequence s = datasets::Sequence::open(dir);
+  ASSERT_EQ(s.size(), 11u);
+  EXPECT_EQ(s.description().radar_source, "real");
+  EXPECT_EQ(s.frame(0).stamp_ns, 1547131046353776LL * 1000);
+  EXPECT_NEAR(s.frame(0).gt.x, 10.0, 1e-12);
+  EXPECT_NEAR(s.frame(0).gt.theta, 0.5, 1e-12);
+  // 19.4 m in ten 0.25 s steps on the sample, along the start heading.
+  EXPECT_NEAR(s.length_m(), 19.4, 0.1);
+  const double heading =
+      std::atan2(s.frame(10).gt.y - s.frame(0).gt.y, s.frame(10).gt.x - s.frame(0).gt.x);
+  EXPECT_NEAR(heading, 0.5, 0.2);
+  const datasets::PolarScan scan = s.scan(3);
+  EXPECT_EQ(scan.bin_count(), 3768);
+  EXPECT_EQ(scan.stamp_ns, s.frame(3).stamp_ns);
 }
 
 TEST(SequenceJson, StrictAboutKeysAndSimulatedProvenance) {

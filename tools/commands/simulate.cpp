@@ -130,6 +130,25 @@ int run_dataset_build(const DatasetBuildArgs& args) {
   return simulate(r, args.out);
 }
 
+int run_dataset_init(const DatasetInitArgs& args) {
+  const fs::path data(args.data);
+  const std::string name =
+      args.name.empty() ? fs::absolute(data).lexically_normal().filename().string() : args.name;
+  datasets::SequenceDescription d = datasets::describe_real_sequence(
+      data, args.layout, fs::absolute(args.map).lexically_normal().string(), name);
+  if (args.gt_to_map.size() == 3)
+    d.gt_to_map = {args.gt_to_map[0], args.gt_to_map[1], args.gt_to_map[2]};
+  if (args.utm_origin.size() == 2)
+    d.utm_origin_m = std::array<double, 2>{args.utm_origin[0], args.utm_origin[1]};
+  const fs::path out = args.out.empty() ? data : fs::path(args.out);
+  fs::create_directories(out);
+  datasets::write_sequence_json(out / "sequence.json", d);
+  const datasets::Sequence s = datasets::Sequence::open(out);  // refuse what cannot be read back
+  std::printf("wrote %s: %zu real %s frames, %.1f m\n", (out / "sequence.json").c_str(), s.size(),
+              d.sensor.c_str(), s.length_m());
+  return 0;
+}
+
 int run_dataset_info(const DatasetInfoArgs& args) {
   const datasets::Sequence s = datasets::Sequence::open(args.dir);
   const datasets::SequenceDescription& d = s.description();

@@ -3,6 +3,7 @@
 // RobotCar / MulRan layouts, the named benchmark sequences, and a summary of any sequence.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace rall::tools {
 
@@ -19,6 +20,13 @@ struct DatasetBuildArgs {
   int threads = 2;
 };
 int run_dataset_build(const DatasetBuildArgs& args);
+
+struct DatasetInitArgs {
+  std::string data, layout, map, name, out;
+  std::vector<double> gt_to_map, utm_origin;
+};
+// Writes OUT/sequence.json (OUT defaults to DATA) describing a real download.
+int run_dataset_init(const DatasetInitArgs& args);
 
 struct DatasetInfoArgs {
   std::string dir;

@@ -9,7 +9,8 @@
 //   RobotCar GT is relative only, so this is the absolute start pose; MulRan GT is UTM, so this
 //   places UTM minus utm_origin_m on the map), utm_origin_m [e, n] (MulRan), and for simulated
 //   data sim_seed, sim_params and sim_route (the full GT route in the map frame that the
-//   simulated world was built along, and sim_route_first: the route line of frame 0).
+//   simulated world was built along, and sim_route_first: the route line of frame 0), and
+//   data_dir: where the layout's files are when not beside sequence.json (a read-only download).
 //
 // gt_format: rall (x y theta per frame, the map frame after gt_to_map), robotcar-radar-odometry
 // (gt/radar_odometry.csv chained from the first scan), mulran-global-pose (global_pose.csv,
@@ -49,7 +50,15 @@ struct SequenceDescription {
   std::optional<nlohmann::json> sim_params;
   std::string sim_route;
   int sim_route_first = 0;
+  std::string data_dir;  // "" : the folder of sequence.json
 };
+
+// A description of a real download in its layout's own file names (gt/radar_odometry.csv or
+// global_pose.csv, every scan listed), counting its frames. Throws metrics::InputError naming
+// what is missing.
+SequenceDescription describe_real_sequence(const std::filesystem::path& data_dir,
+                                           const std::string& layout, const std::string& map_json,
+                                           const std::string& name);
 
 nlohmann::json to_json(const SequenceDescription& d);
 // Throws metrics::InputError naming `source` and the key on an unknown or missing key, a wrong
