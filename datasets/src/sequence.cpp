@@ -8,8 +8,11 @@
 
 #include "rall/datasets/mulran_global_pose.hpp"
 #include "rall/datasets/mulran_radar.hpp"
+#include "rall/datasets/png_file.hpp"
+#include "rall/datasets/polar_to_cartesian.hpp"
 #include "rall/datasets/pose_file.hpp"
 #include "rall/datasets/radar_simulator.hpp"
+#include "rall/datasets/release_catalog.hpp"
 #include "rall/datasets/robotcar_odometry.hpp"
 #include "rall/datasets/robotcar_radar.hpp"
 #include "rall/datasets/sim_params.hpp"
@@ -133,7 +136,11 @@ Sequence Sequence::open(const fs::path& dir) {
   for (std::size_t k = 0; k < n; ++k) {
     SequenceFrame f;
     f.gt = gt[k];
-    if (!radar.empty()) {
+    if (d.layout == "release") {
+      f.stamp_ns = static_cast<int64_t>(k) * 250'000'000;  // the release has no stamps: 4 Hz
+      if (!d.radar_dir.empty())
+        f.radar_file = resolve(root, d.radar_dir) / (std::to_string(first + k + 1) + ".png");
+    } else if (!radar.empty()) {
       need(radar.size(), dir);
       f.stamp_ns = d.layout == "robotcar" ? radar[first + k].first * 1000 : radar[first + k].first;
       f.radar_file = radar[first + k].second;
@@ -196,6 +203,10 @@ fs::path Sequence::map_json() const {
 PolarScan Sequence::scan(std::size_t i) const {
   const SequenceFrame& f = frames_.at(i);
   const RadarSensor sensor = sensor_of(description_);
+  if (description_.layout == "release")
+    throw std::invalid_argument("frame " + std::to_string(i) +
+                                ": the release layout holds pre-rendered cartesian images, no "
+                                "polar scans (use Sequence::cartesian)");
   if (!f.radar_file.empty() && fs::exists(f.radar_file)) {
     if (description_.layout == "robotcar") return read_robotcar_scan(f.radar_file, sensor);
     return read_mulran_polar_png(f.radar_file, sensor);
@@ -223,6 +234,49 @@ PolarScan Sequence::scan(std::size_t i) const {
   // The route's own pose, not the GT read back from text: the same bytes as when written.
   return render_as_written(*on_demand_->simulator, route_frame, on_demand_->route[route_frame],
                            on_demand_->params.frame_period_s, description_.layout);
+}
+
+cv::Mat Sequence::cartesian(std::size_t i, const CartesianGrid& grid) const {
+  if (description_.layout != "release") return polar_to_cartesian(scan(i), grid);
+  const SequenceFrame& f = frames_.at(i);
+  if (f.radar_file.empty())
+    metrics::throw_input_error((dir_ / "sequence.json").string(), 0,
+                               "the release layout needs radar_dir for its radar images");
+  const cv::Mat image = read_png(f.radar_file);
+  if (image.type() != CV_8UC1 || image.rows != grid.size_px || image.cols != grid.size_px)
+    metrics::throw_input_error(f.radar_file.string(), 0,
+                               "expected an 8-bit gray " + std::to_string(grid.size_px) + " x " +
+                                   std::to_string(grid.size_px) + " cartesian radar image, got " +
+                                   std::to_string(image.rows) + " x " + std::to_string(image.cols) +
+                                   " with " + std::to_string(image.channels()) + " channel(s)");
+  return image;
+}
+
+SequenceDescription describe_release_sequence(const fs::path& release_root,
+                                              const std::string& paper_name,
+                                              const std::string& map_json,
+                                              const std::string& radar_dir) {
+  const auto seq = find_release_sequence(paper_name);
+  if (!seq) throw std::invalid_argument("unknown release sequence '" + paper_name + "'");
+  check_release_folder(release_root, {*seq});
+  SequenceDescription d;
+  d.name = seq->name;
+  d.layout = "release";
+  const bool robotcar = seq->group == "RobotCar";
+  d.sensor = robotcar ? "cts350x" : "cir204h";
+  d.range_res_m = robotcar ? cts350x().range_res_m : cir204h().range_res_m;
+  d.map = map_json;
+  d.data_dir = fs::absolute(release_root).lexically_normal().string();
+  d.gt_file = seq->gt;
+  d.gt_format = "rall";
+  d.odom_file = seq->odom;
+  d.odom_format = "rall-rel";
+  d.radar_dir = radar_dir;
+  // GT and odometry differ by a line or two: the common prefix (datasets/README.md).
+  const std::size_t gt = read_pose2_file(release_root / seq->gt).size();
+  const std::size_t odom = read_odometry_steps_file(release_root / seq->odom).size();
+  d.num_frames = static_cast<int>(std::min(gt, odom + 1));
+  return d;
 }
 
 double Sequence::length_m() const {

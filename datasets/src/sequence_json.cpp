@@ -107,6 +107,7 @@ nlohmann::json to_json(const SequenceDescription& d) {
   if (d.sim_seed) j["sim_seed"] = *d.sim_seed;
   if (d.sim_params) j["sim_params"] = *d.sim_params;
   if (!d.data_dir.empty()) j["data_dir"] = d.data_dir;
+  if (!d.radar_dir.empty()) j["radar_dir"] = d.radar_dir;
   if (!d.sim_route.empty()) {
     j["sim_route"] = d.sim_route;
     j["sim_route_first"] = d.sim_route_first;
@@ -149,6 +150,9 @@ SequenceDescription sequence_description_from_json(const nlohmann::json& j,
   r.text("sim_route", d.sim_route, false);
   r.integer("sim_route_first", d.sim_route_first, false);
   r.text("data_dir", d.data_dir, false);
+  r.text("radar_dir", d.radar_dir, false);
+  if (!d.radar_dir.empty() && d.layout != "release")
+    r.fail("radar_dir", "only the release layout has a folder of cartesian images");
   if (d.radar_source == "simulated" && (!d.sim_seed || !d.sim_params))
     r.fail("radar_source", "simulated data must carry sim_seed and sim_params");
   if (d.radar_source == "real" && (d.sim_seed || d.sim_params))

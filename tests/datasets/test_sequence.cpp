@@ -134,6 +134,37 @@ TEST(RealSequence, RobotCarSampleOpensThroughSequenceJson) {
   EXPECT_EQ(scan.stamp_ns, s.frame(3).stamp_ns);
 }
 
+// The release layout: GT lines and the release's pre-rendered cartesian images <i+1>.png.
+TEST(RealSequence, ReleaseLayoutReadsGtLinesAndCartesianImages) {
+  RALL_REQUIRE_SHARED_DATA(release, "rall-official");
+  const fs::path dir = fs::temp_directory_path() / "rall_seq_release";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "cart");
+  for (int i : {1, 2}) {
+    cv::Mat image(64, 64, CV_8UC1, cv::Scalar(10 * i));
+    datasets::write_png_atomically(dir / "cart" / (std::to_string(i) + ".png"), image);
+  }
+  const auto f = test::make_sim_fixture(dir / "world");
+  datasets::SequenceDescription d = datasets::describe_release_sequence(
+      release, "Oxford-02", f.map_json.string(), (dir / "cart").string());
+  EXPECT_EQ(d.sensor, "cts350x");
+  datasets::write_sequence_json(dir / "sequence.json", d);
+  const datasets::Sequence s = datasets::Sequence::open(dir);
+  const auto gt = datasets::read_pose2_file(release / "gt_poses/RobotCar/pose_xy_02.txt");
+  ASSERT_GT(s.size(), 8000u);
+  EXPECT_LE(s.size(), gt.size());
+  EXPECT_EQ(s.odometry().size(), s.size() - 1);
+  EXPECT_NEAR(s.frame(5).gt.x, gt[5].x, 1e-12);
+  EXPECT_NEAR(s.frame(5).gt.theta, gt[5].theta, 1e-12);
+  datasets::CartesianGrid grid;
+  grid.size_px = 64;
+  EXPECT_EQ(s.cartesian(1, grid).at<uint8_t>(3, 3), 20);  // frame 1 is 2.png
+  grid.size_px = 128;
+  EXPECT_THROW(s.cartesian(1, grid), metrics::InputError);
+  EXPECT_THROW(s.cartesian(2, grid), metrics::InputError);  // 3.png is missing
+  EXPECT_THROW(s.scan(0), std::invalid_argument);
+}
+
 TEST(SequenceJson, StrictAboutKeysAndSimulatedProvenance) {
   datasets::SequenceDescription d;
   d.name = "x";

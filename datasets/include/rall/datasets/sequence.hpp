@@ -10,7 +10,9 @@
 //   places UTM minus utm_origin_m on the map), utm_origin_m [e, n] (MulRan), and for simulated
 //   data sim_seed, sim_params and sim_route (the full GT route in the map frame that the
 //   simulated world was built along, and sim_route_first: the route line of frame 0), and
-//   data_dir: where the layout's files are when not beside sequence.json (a read-only download).
+//   data_dir: where the layout's files are when not beside sequence.json (a read-only download),
+//   and for the release layout radar_dir: its pre-rendered cartesian images <i+1>.png for GT
+//   line i (the release's scripts read them; they are not public), frames 0.25 s apart.
 //
 // gt_format: rall (x y theta per frame, the map frame after gt_to_map), robotcar-radar-odometry
 // (gt/radar_odometry.csv chained from the first scan), mulran-global-pose (global_pose.csv,
@@ -28,6 +30,7 @@
 
 #include "rall/core/map_info.hpp"
 #include "rall/core/pose2.hpp"
+#include "rall/datasets/polar_to_cartesian.hpp"
 #include "rall/datasets/radar_scan.hpp"
 
 namespace rall::datasets {
@@ -50,8 +53,17 @@ struct SequenceDescription {
   std::optional<nlohmann::json> sim_params;
   std::string sim_route;
   int sim_route_first = 0;
-  std::string data_dir;  // "" : the folder of sequence.json
+  std::string data_dir;   // "" : the folder of sequence.json
+  std::string radar_dir;  // release layout only
 };
+
+// The release's files of one paper sequence (release_catalog.hpp), e.g. "Oxford-02", with an
+// optional folder of its pre-rendered cartesian images. Throws metrics::InputError naming a
+// missing file, std::invalid_argument on an unknown name.
+SequenceDescription describe_release_sequence(const std::filesystem::path& release_root,
+                                              const std::string& paper_name,
+                                              const std::string& map_json,
+                                              const std::string& radar_dir = "");
 
 // A description of a real download in its layout's own file names (gt/radar_odometry.csv or
 // global_pose.csv, every scan listed), counting its frames. Throws metrics::InputError naming
@@ -100,6 +112,9 @@ class Sequence {
   // Reads frame i's radar file; for simulated data whose file is missing, renders it (the same
   // bytes as when the sequence was written).
   PolarScan scan(std::size_t i) const;
+  // Frame i as a cartesian image: the release layout's own pre-rendered PNG (which must be
+  // grid.size_px square), otherwise scan(i) converted on `grid`.
+  cv::Mat cartesian(std::size_t i, const CartesianGrid& grid) const;
   // Metres along the GT and seconds between the first and last frame.
   double length_m() const;
   double duration_s() const;
