@@ -6,6 +6,7 @@ add_executable(rall_bench
   bench_model.cpp
   bench_datasets.cpp
   bench_simulator.cpp
+  bench_odometry.cpp
 )
 target_link_libraries(rall_bench PRIVATE rall_tools_lib rall_metrics rall_core_nn benchmark::benchmark rall_warnings)
 target_compile_definitions(rall_bench PRIVATE RALL_SHARED_DATA_DIR="${RALL_SHARED_DATA_DIR}")

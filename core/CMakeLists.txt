@@ -8,6 +8,10 @@ add_library(rall_core STATIC
   src/safetensors.cpp
   src/npy.cpp
   src/model_config.cpp
+  src/odometry/radar_features.cpp
+  src/odometry/icp.cpp
+  src/odometry/radar_odometry.cpp
+  src/odometry/radar_odometry_params.cpp
 )
 target_include_directories(rall_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(rall_core PUBLIC cxx_std_17)
