@@ -29,6 +29,7 @@ add_executable(rall
   commands/world.cpp
   commands/sim_compare.cpp
   commands/simulate.cpp
+  commands/odometry.cpp
 )
 target_include_directories(rall PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rall PRIVATE rall_tools_lib rall_datasets rall_core_nn CLI11::CLI11 rall_warnings)

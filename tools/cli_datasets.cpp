@@ -134,6 +134,17 @@ std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app) {
   dinit->add_option("--out", dn->out, "Folder for sequence.json (default: the download's)");
   out.push_back({dinit, [dn] { return run_dataset_init(*dn); }});
 
+  auto oa = std::make_shared<OdometryArgs>();
+  auto* odom = app.add_subcommand("odometry", "ICP radar odometry over a sequence folder");
+  odom->add_option("--sequence", oa->sequence, "Sequence folder (sequence.json)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  odom->add_option("--out", oa->out, "Steps 'dx dy dtheta' (release format)")->required();
+  odom->add_option("--cov", oa->cov, "Per-step covariances (9 numbers per line)");
+  odom->add_option("--report", oa->report, "JSON report of the integrated odometry against GT");
+  odom->add_option("--params", oa->params, "Odometry parameters JSON")->check(CLI::ExistingFile);
+  out.push_back({odom, [oa] { return run_odometry(*oa); }});
+
   auto di = std::make_shared<DatasetInfoArgs>();
   auto* dinfo = dataset->add_subcommand("info", "Summarise a sequence folder (its sequence.json)");
   dinfo->add_option("dir", di->dir, "Sequence folder")->required()->check(CLI::ExistingDirectory);

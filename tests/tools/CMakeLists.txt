@@ -18,3 +18,9 @@ set_tests_properties(sim_vs_real_regression PROPERTIES SKIP_RETURN_CODE 77 TIMEO
 add_test(NAME demo_smoke
          COMMAND bash -c "$<TARGET_FILE:rall> demo --frames 300 --out ${CMAKE_BINARY_DIR}/demo_smoke && test -s ${CMAKE_BINARY_DIR}/demo_smoke/report.json && test -s ${CMAKE_BINARY_DIR}/demo_smoke/demo.png && grep -q '\"radar_source\": \"simulated\"' ${CMAKE_BINARY_DIR}/demo_smoke/report.json")
 set_tests_properties(demo_smoke PROPERTIES TIMEOUT 600)
+
+# rall dataset init + rall odometry on the real RobotCar sample.
+add_test(NAME odometry_cli_real_sample
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/odometry_cli.sh $<TARGET_FILE:rall>
+                 ${RALL_SHARED_DATA_DIR} ${CMAKE_BINARY_DIR}/odometry_cli)
+set_tests_properties(odometry_cli_real_sample PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

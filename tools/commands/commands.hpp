@@ -56,6 +56,12 @@ struct SimCompareArgs {
   std::string data, out = "results", params;
   uint64_t seed = 1;
 };
+struct OdometryArgs {
+  std::string sequence, out, cov, report, params;
+};
+// ICP radar odometry over a sequence folder: OUT in the release's dx dy dtheta format.
+int run_odometry(const OdometryArgs& args);
+
 // Simulator parameters from a JSON file ("" gives the defaults); errors name the file.
 datasets::RadarSimParams load_sim_params(const std::string& path);
 

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# rall dataset init + rall odometry on the real RobotCar sample: ten steps in the release
+# format, each moving forward about two metres, and a report that says the radar was real.
+set -euo pipefail
+rall="$1"; data="$2"; work="$3"
+if [ ! -d "$data/robotcar-sample" ]; then
+  if [ "${CI:-}" != "" ] && [ "${CI:-}" != "false" ]; then echo "missing $data (CI)"; exit 1; fi
+  echo "skipping: $data not found"; exit 77
+fi
+rm -rf "$work"; mkdir -p "$work"
+printf '{"image": "map.png", "res_m": 0.25, "convention_abcd": [-800, 1200, -500, 1500]}\n' > "$work/map.json"
+ln -sf "$data/rall-official/maps/oxford_laser_map.png" "$work/map.png"
+"$rall" dataset init "$data/robotcar-sample" --layout robotcar --map "$work/map.json" --out "$work/seq"
+"$rall" odometry --sequence "$work/seq" --out "$work/odom.txt" --report "$work/report.json"
+test "$(wc -l < "$work/odom.txt")" -eq 10
+awk '{ if ($1 < 1.5 || $1 > 2.6) { print "step " NR " forward " $1 " m"; bad = 1 } } END { exit bad }' "$work/odom.txt"
+grep -q '"radar_source": "real"' "$work/report.json"

@@ -1,0 +1,89 @@
+// `rall odometry`: ICP radar odometry over a sequence folder, written in the release's format.
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "commands/commands.hpp"
+#include "rall/core/odometry/radar_odometry.hpp"
+#include "rall/datasets/pose_file.hpp"
+#include "rall/datasets/sequence.hpp"
+#include "rall/metrics/report.hpp"
+#include "rall/metrics/trajectory_io.hpp"
+#include "rall/tools/provenance.hpp"
+
+namespace rall::tools {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+core::RadarOdometryParams load_odometry_params(const std::string& path) {
+  if (path.empty()) return {};
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open the odometry parameters");
+  return core::radar_odometry_params_from_json(nlohmann::json::parse(in), path);
+}
+
+metrics::Trajectory to_trajectory(const std::vector<core::Pose2>& poses) {
+  metrics::Trajectory t;
+  for (const core::Pose2& p : poses) t.poses.push_back(core::to_isometry3d(p));
+  return t;
+}
+
+}  // namespace
+
+int run_odometry(const OdometryArgs& args) {
+  const datasets::Sequence sequence = datasets::Sequence::open(args.sequence);
+  core::RadarOdometry odometry(load_odometry_params(args.params));
+  std::vector<core::Pose2> steps, poses = {sequence.frame(0).gt};
+  std::vector<metrics::Cov3> covariances;
+  nlohmann::json status_counts = nlohmann::json::object();
+  double features_ms = 0.0, icp_ms = 0.0;
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < sequence.size(); ++i) {
+    const datasets::PolarScan scan = sequence.scan(i);
+    const core::RadarSweepView view{&scan.intensities, &scan.azimuths_rad, scan.range_res_m,
+                                    scan.azimuth_ccw};
+    const core::OdometryStep step = odometry.process(view);
+    if (i > 0) {
+      steps.push_back(step.step);
+      covariances.push_back(step.covariance);
+      poses.push_back(core::compose(poses.back(), step.step));
+      status_counts[core::to_string(step.status)] =
+          status_counts.value(core::to_string(step.status), 0) + 1;
+      features_ms += step.features_ms;
+      icp_ms += step.icp_ms;
+    }
+    if ((i + 1) % 50 == 0 || i + 1 == sequence.size()) {
+      const double s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::fprintf(stderr, "\rodometry: frame %zu / %zu, %.1f frames/s   %s", i + 1,
+                   sequence.size(), (i + 1) / std::max(s, 1e-9),
+                   i + 1 == sequence.size() ? "\n" : "");
+    }
+  }
+  datasets::write_odometry_steps_file(args.out, steps);
+  if (!args.cov.empty()) metrics::write_covariances(args.cov, covariances);
+  std::cout << "rall odometry: " << steps.size() << " steps of " << sequence.description().name
+            << " -> " << args.out << "\n";
+  if (!args.report.empty()) {
+    nlohmann::json report =
+        metrics::evaluate_trajectory(to_trajectory(sequence.gt_poses()), to_trajectory(poses),
+                                     std::nullopt, metrics::EvaluationOptions{});
+    const double n = std::max<std::size_t>(1, steps.size());
+    report["odometry"] = {{"status_counts", status_counts},
+                          {"features_ms_per_frame", features_ms / n},
+                          {"icp_ms_per_frame", icp_ms / n},
+                          {"params", core::to_json(odometry.params())}};
+    report["sequence"] = sequence.description().name;
+    report["provenance"] = make_provenance({fs::path(args.sequence) / "sequence.json"},
+                                           sequence.description().radar_source);
+    metrics::write_text_atomically(args.report, report.dump(2) + "\n");
+    std::cout << "wrote " << args.report
+              << " (radar_source: " << sequence.description().radar_source << ")\n";
+  }
+  return 0;
+}
+
+}  // namespace rall::tools
