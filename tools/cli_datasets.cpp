@@ -95,6 +95,10 @@ std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app) {
       ->check(CLI::IsMember({"robotcar", "mulran"}));
   simulate->add_option("--params", sa->params, "Simulator parameters JSON")
       ->check(CLI::ExistingFile);
+  simulate
+      ->add_option("--vegetation", sa->vegetation,
+                   "Vegetation mask PNG of the map's size (rall world writes one)")
+      ->check(CLI::ExistingFile);
   simulate->add_option("--name", sa->name, "Sequence name (default: the folder's)");
   simulate->add_option("--threads", sa->threads, "Render threads")->capture_default_str();
   simulate->add_option("--out", sa->out, "Output sequence folder")->required();

@@ -220,8 +220,12 @@ PolarScan Sequence::scan(std::size_t i) const {
     od->map = core::load_map_image(od->info);
     od->params = sim_params_from_json(*description_.sim_params);
     od->route = read_pose2_file(resolve(dir_, description_.sim_route));
+    const cv::Mat vegetation = load_vegetation_mask(
+        description_.sim_vegetation.empty() ? fs::path()
+                                            : resolve(dir_, description_.sim_vegetation),
+        od->map);
     od->world = std::make_unique<SimWorld>(od->map, od->info, od->route, od->params,
-                                           *description_.sim_seed);
+                                           *description_.sim_seed, vegetation);
     od->simulator =
         std::make_unique<RadarSimulator>(*od->world, sensor, od->params, *description_.sim_seed);
     on_demand_ = std::move(od);

@@ -107,6 +107,7 @@ nlohmann::json to_json(const SequenceDescription& d) {
   if (d.sim_seed) j["sim_seed"] = *d.sim_seed;
   if (d.sim_params) j["sim_params"] = *d.sim_params;
   if (!d.data_dir.empty()) j["data_dir"] = d.data_dir;
+  if (!d.sim_vegetation.empty()) j["sim_vegetation"] = d.sim_vegetation;
   if (!d.radar_dir.empty()) j["radar_dir"] = d.radar_dir;
   if (!d.sim_route.empty()) {
     j["sim_route"] = d.sim_route;
@@ -150,6 +151,7 @@ SequenceDescription sequence_description_from_json(const nlohmann::json& j,
   r.text("sim_route", d.sim_route, false);
   r.integer("sim_route_first", d.sim_route_first, false);
   r.text("data_dir", d.data_dir, false);
+  r.text("sim_vegetation", d.sim_vegetation, false);
   r.text("radar_dir", d.radar_dir, false);
   if (!d.radar_dir.empty() && d.layout != "release")
     r.fail("radar_dir", "only the release layout has a folder of cartesian images");

@@ -9,10 +9,12 @@
 
 #include "rall/core/map_info.hpp"
 #include "rall/datasets/mulran_radar.hpp"
+#include "rall/datasets/png_file.hpp"
 #include "rall/datasets/pose_file.hpp"
 #include "rall/datasets/robotcar_radar.hpp"
 #include "rall/datasets/sequence.hpp"
 #include "rall/datasets/sim_world.hpp"
+#include "rall/metrics/input_error.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 
 namespace rall::datasets {
@@ -92,6 +94,8 @@ SequenceDescription describe(const SimulationRequest& r, const fs::path& dir) {
   d.sim_seed = r.seed;
   d.sim_params = to_json(r.params);
   d.sim_route = "route.txt";
+  if (!r.vegetation_png.empty())
+    d.sim_vegetation = fs::absolute(r.vegetation_png).lexically_normal().string();
   d.sim_route_first = r.first;
   if (r.layout == "robotcar") {
     d.gt_file = "gt/radar_odometry.csv";
@@ -111,6 +115,18 @@ SequenceDescription describe(const SimulationRequest& r, const fs::path& dir) {
 }
 
 }  // namespace
+
+cv::Mat load_vegetation_mask(const fs::path& png, const cv::Mat& map) {
+  if (png.empty()) return {};
+  const cv::Mat mask = read_png(png);
+  if (mask.type() != CV_8UC1 || mask.size() != map.size())
+    metrics::throw_input_error(png.string(), 0,
+                               "expected an 8-bit gray vegetation mask of the map's size " +
+                                   std::to_string(map.cols) + " x " + std::to_string(map.rows) +
+                                   ", got " + std::to_string(mask.cols) + " x " +
+                                   std::to_string(mask.rows));
+  return mask;
+}
 
 PolarScan render_as_written(const RadarSimulator& simulator, int route_frame,
                             const core::Pose2& pose, double period_s, const std::string& layout) {
@@ -142,7 +158,8 @@ SimulationSummary write_simulated_sequence(const SimulationRequest& r, const fs:
 
   core::MapInfo info = core::read_map_json(r.map_json);
   const cv::Mat map = core::load_map_image(info);
-  const SimWorld world(map, info, r.route, r.params, r.seed);
+  const cv::Mat vegetation = load_vegetation_mask(r.vegetation_png, map);
+  const SimWorld world(map, info, r.route, r.params, r.seed, vegetation);
   const RadarSimulator simulator(world, r.sensor, r.params, r.seed);
 
   SimulationSummary summary;

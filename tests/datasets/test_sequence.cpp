@@ -42,7 +42,15 @@ TEST_P(SimulatedSequence, WrittenInTheRealLayoutAndReadBack) {
   const fs::path root = fs::temp_directory_path() / ("rall_seq_" + layout);
   fs::remove_all(root);
   const auto f = test::make_sim_fixture(root / "world");
-  const auto r = request(f, layout);
+  auto r = request(f, layout);
+  if (layout == "robotcar") {  // a world with vegetation: the box is a hedge
+    cv::Mat vegetation = cv::Mat::zeros(f.map.size(), CV_8UC1);
+    const Eigen::Vector2i lo = core::world_to_cell(f.info, 44, 24),
+                          hi = core::world_to_cell(f.info, 36, 16);
+    vegetation(cv::Rect(cv::Point(lo.x(), lo.y()), cv::Point(hi.x() + 1, hi.y() + 1))) = 255;
+    datasets::write_png_atomically(root / "vegetation.png", vegetation);
+    r.vegetation_png = root / "vegetation.png";
+  }
   const auto summary = datasets::write_simulated_sequence(r, root / "seq");
   EXPECT_EQ(summary.rendered, 4);
 
@@ -50,6 +58,7 @@ TEST_P(SimulatedSequence, WrittenInTheRealLayoutAndReadBack) {
   ASSERT_EQ(s.size(), 4u);
   EXPECT_EQ(s.description().radar_source, "simulated");
   EXPECT_EQ(s.description().layout, layout);
+  EXPECT_EQ(s.description().sim_vegetation.empty(), layout != "robotcar");
   for (std::size_t i = 0; i < s.size(); ++i) {
     EXPECT_NEAR(s.frame(i).gt.x, f.route[2 + i].x, 1e-5) << i;
     EXPECT_NEAR(s.frame(i).gt.y, f.route[2 + i].y, 1e-5) << i;

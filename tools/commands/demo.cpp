@@ -56,6 +56,7 @@ int run_demo(const DemoArgs& args) {
   request.name = "demo-world-" + std::to_string(args.seed);
   request.map_json = out / "world/map.json";
   request.route_file = out / "world/gt.txt";
+  request.vegetation_png = out / "world/vegetation.png";
   request.route = world.gt;
   request.odometry = world.odometry;
   request.sensor = datasets::cts350x();
@@ -104,7 +105,7 @@ int run_demo(const DemoArgs& args) {
   const std::size_t shown = sequence.size() / 3;
   const cv::Mat radar = overlay_radar_on_map(
       datasets::polar_to_cartesian(sequence.scan(shown), grid), map, info, gt[shown], grid.res_m,
-      "frame " + std::to_string(shown) + ": simulated radar (orange) on the map (blue)");
+      "frame " + std::to_string(shown) + ": simulated radar (yellow) on the map (blue)");
   cv::Mat picture;
   cv::hconcat(std::vector<cv::Mat>{tracks, radar}, picture);
   datasets::write_png_atomically(out / "demo.png", picture);

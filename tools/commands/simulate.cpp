@@ -79,6 +79,7 @@ int run_simulate(const SimulateArgs& args) {
   r.name = args.name.empty() ? fs::path(args.out).filename().string() : args.name;
   r.map_json = args.map;
   r.route_file = args.poses;
+  r.vegetation_png = args.vegetation;
   r.route = datasets::read_pose2_file(args.poses);
   if (!args.odometry.empty()) r.odometry = datasets::read_odometry_steps_file(args.odometry);
   r.sensor = sensor_by_name(args.sensor);

@@ -9,6 +9,7 @@ namespace rall::tools {
 
 struct SimulateArgs {
   std::string map, poses, odometry, sensor = "cts350x", frames, layout = "robotcar", out, params;
+  std::string vegetation;
   std::string name;
   uint64_t seed = 1;
   int threads = 2;

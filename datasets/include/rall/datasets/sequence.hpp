@@ -9,7 +9,8 @@
 //   RobotCar GT is relative only, so this is the absolute start pose; MulRan GT is UTM, so this
 //   places UTM minus utm_origin_m on the map), utm_origin_m [e, n] (MulRan), and for simulated
 //   data sim_seed, sim_params and sim_route (the full GT route in the map frame that the
-//   simulated world was built along, and sim_route_first: the route line of frame 0), and
+//   simulated world was built along, sim_route_first: the route line of frame 0, and
+//   sim_vegetation: the world's vegetation mask when it had one), and
 //   data_dir: where the layout's files are when not beside sequence.json (a read-only download),
 //   and for the release layout radar_dir: its pre-rendered cartesian images <i+1>.png for GT
 //   line i (the release's scripts read them; they are not public), frames 0.25 s apart.
@@ -53,8 +54,9 @@ struct SequenceDescription {
   std::optional<nlohmann::json> sim_params;
   std::string sim_route;
   int sim_route_first = 0;
-  std::string data_dir;   // "" : the folder of sequence.json
-  std::string radar_dir;  // release layout only
+  std::string sim_vegetation;  // the world's vegetation mask PNG, when it had one
+  std::string data_dir;        // "" : the folder of sequence.json
+  std::string radar_dir;       // release layout only
 };
 
 // The release's files of one paper sequence (release_catalog.hpp), e.g. "Oxford-02", with an

@@ -25,6 +25,10 @@ inline constexpr int64_t kSimEpochNs = 1'600'000'000'000'000'000;
 // A UTM-sized origin for simulated MulRan GT, so readers exercise the double-precision path.
 inline constexpr double kSimUtmEasting = 353000.0, kSimUtmNorthing = 4026000.0;
 
+// The vegetation mask of a simulated world (empty path: none). Throws metrics::InputError naming
+// the file when it is not 8-bit gray of the map's size.
+cv::Mat load_vegetation_mask(const std::filesystem::path& png, const cv::Mat& map);
+
 // Frame route_frame as the layout's reader returns it from the written file (a MulRan polar
 // PNG stores no azimuths or per-azimuth stamps, so those come back uniform and empty).
 PolarScan render_as_written(const RadarSimulator& simulator, int route_frame,
@@ -34,6 +38,9 @@ struct SimulationRequest {
   std::string name;
   std::filesystem::path map_json;     // the map the world is built from (absolute or relative)
   std::filesystem::path route_file;   // the full GT route, x y theta per line, map frame
+  // Optional: map cells whose structure is vegetation (penetrable, weak), a PNG of the map's
+  // size, as the world generator writes it.
+  std::filesystem::path vegetation_png;
   std::vector<core::Pose2> route;     // its poses
   std::vector<core::Pose2> odometry;  // release steps along the route (may be empty)
   RadarSensor sensor;

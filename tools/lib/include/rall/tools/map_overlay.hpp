@@ -1,6 +1,6 @@
 #pragma once
 // Pictures on a map: trajectories drawn over the map image around them, and a radar image
-// overlaid on the map crop at its pose (map in blue, radar in orange).
+// overlaid on the map crop at its pose (map in blue, radar in yellow).
 #include <filesystem>
 #include <string>
 #include <vector>
