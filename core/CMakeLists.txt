@@ -32,6 +32,7 @@ add_library(rall_core_nn STATIC
   src/nn/patch_net.cpp
   src/nn/offset_distribution.cpp
   src/nn/rall_net.cpp
+  src/nn/kalman_filter.cpp
 )
 target_include_directories(rall_core_nn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rall_core_nn PUBLIC rall_core ${TORCH_LIBRARIES} PRIVATE rall_warnings)

@@ -11,3 +11,5 @@ rall_add_test(test_core_offset_recovery test_offset_recovery.cpp LIBS rall_core_
 target_precompile_headers(test_core_offset_recovery REUSE_FROM test_core_rall_net)
 rall_add_test(test_core_cost_volume test_cost_volume.cpp LIBS rall_core_nn)
 rall_add_test(test_core_odometry test_radar_odometry.cpp LIBS rall_core rall_datasets)
+rall_add_test(test_core_kalman test_kalman_filter.cpp LIBS rall_core_nn)
+target_precompile_headers(test_core_kalman REUSE_FROM test_core_rall_net)
