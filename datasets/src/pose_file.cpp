@@ -12,10 +12,14 @@ std::vector<core::Pose2> read_pose2_file(const std::filesystem::path& path) {
   return poses;
 }
 
-void write_pose2_file(const std::filesystem::path& path, const std::vector<core::Pose2>& poses) {
+metrics::Trajectory to_trajectory(const std::vector<core::Pose2>& poses) {
   metrics::Trajectory t;
   for (const core::Pose2& p : poses) t.poses.push_back(core::to_isometry3d(p));
-  metrics::write_trajectory(path, t, metrics::TrajectoryFormat::kRall);
+  return t;
+}
+
+void write_pose2_file(const std::filesystem::path& path, const std::vector<core::Pose2>& poses) {
+  metrics::write_trajectory(path, to_trajectory(poses), metrics::TrajectoryFormat::kRall);
 }
 
 std::vector<core::Pose2> read_odometry_steps_file(const std::filesystem::path& path) {

@@ -133,6 +133,7 @@ Sequence Sequence::open(const fs::path& dir) {
       gt.push_back(core::compose(d.gt_to_map, interpolate(poses, radar[i].first, gt_path)));
   }
 
+  if (!radar.empty()) need(radar.size(), root);
   for (std::size_t k = 0; k < n; ++k) {
     SequenceFrame f;
     f.gt = gt[k];
@@ -141,7 +142,6 @@ Sequence Sequence::open(const fs::path& dir) {
       if (!d.radar_dir.empty())
         f.radar_file = resolve(root, d.radar_dir) / (std::to_string(first + k + 1) + ".png");
     } else if (!radar.empty()) {
-      need(radar.size(), dir);
       f.stamp_ns = d.layout == "robotcar" ? radar[first + k].first * 1000 : radar[first + k].first;
       f.radar_file = radar[first + k].second;
     }

@@ -80,7 +80,7 @@ void write_mulran_side_files(const SimulationRequest& r, const fs::path& dir) {
   metrics::write_text_atomically(dir / "global_pose.csv", csv);
 }
 
-SequenceDescription describe(const SimulationRequest& r, const fs::path& dir) {
+SequenceDescription describe(const SimulationRequest& r) {
   SequenceDescription d;
   d.name = r.name;
   d.layout = r.layout;
@@ -110,7 +110,6 @@ SequenceDescription describe(const SimulationRequest& r, const fs::path& dir) {
     d.odom_file = "odom.txt";
     d.odom_format = "rall-rel";
   }
-  (void)dir;
   return d;
 }
 
@@ -201,7 +200,7 @@ SimulationSummary write_simulated_sequence(const SimulationRequest& r, const fs:
     write_robotcar_side_files(r, dir);
   else
     write_mulran_side_files(r, dir);
-  write_sequence_json(dir / "sequence.json", describe(r, dir));
+  write_sequence_json(dir / "sequence.json", describe(r));
   return summary;
 }
 

@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "rall/datasets/png_file.hpp"
 #include "rall/datasets/polar_to_cartesian.hpp"
+#include "rall/datasets/pose_file.hpp"
 #include "rall/datasets/radar_texture_stats.hpp"
 #include "rall/datasets/sequence.hpp"
 #include "rall/datasets/simulated_sequence.hpp"
@@ -25,12 +26,6 @@ namespace rall::tools {
 namespace fs = std::filesystem;
 
 namespace {
-
-metrics::Trajectory to_trajectory(const std::vector<core::Pose2>& poses) {
-  metrics::Trajectory t;
-  for (const core::Pose2& p : poses) t.poses.push_back(core::to_isometry3d(p));
-  return t;
-}
 
 std::vector<core::Pose2> dead_reckoning(const core::Pose2& start,
                                         const std::vector<core::Pose2>& steps) {
@@ -76,8 +71,9 @@ int run_demo(const DemoArgs& args) {
   const datasets::Sequence sequence = datasets::Sequence::open(out / "sequence");
   const std::vector<core::Pose2> gt = sequence.gt_poses();
   const std::vector<core::Pose2> odom = dead_reckoning(gt.front(), sequence.odometry());
-  nlohmann::json report = metrics::evaluate_trajectory(to_trajectory(gt), to_trajectory(odom),
-                                                       std::nullopt, metrics::EvaluationOptions{});
+  nlohmann::json report =
+      metrics::evaluate_trajectory(datasets::to_trajectory(gt), datasets::to_trajectory(odom),
+                                   std::nullopt, metrics::EvaluationOptions{});
   report["method"] = "odometry only (dead reckoning of the sequence's odom.txt)";
   std::vector<datasets::PolarScan> sample;
   for (std::size_t i = 0; i < sequence.size(); i += std::max<std::size_t>(1, sequence.size() / 8))

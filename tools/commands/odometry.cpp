@@ -25,12 +25,6 @@ core::RadarOdometryParams load_odometry_params(const std::string& path) {
   return core::radar_odometry_params_from_json(nlohmann::json::parse(in), path);
 }
 
-metrics::Trajectory to_trajectory(const std::vector<core::Pose2>& poses) {
-  metrics::Trajectory t;
-  for (const core::Pose2& p : poses) t.poses.push_back(core::to_isometry3d(p));
-  return t;
-}
-
 }  // namespace
 
 int run_odometry(const OdometryArgs& args) {
@@ -68,9 +62,9 @@ int run_odometry(const OdometryArgs& args) {
   std::cout << "rall odometry: " << steps.size() << " steps of " << sequence.description().name
             << " -> " << args.out << "\n";
   if (!args.report.empty()) {
-    nlohmann::json report =
-        metrics::evaluate_trajectory(to_trajectory(sequence.gt_poses()), to_trajectory(poses),
-                                     std::nullopt, metrics::EvaluationOptions{});
+    nlohmann::json report = metrics::evaluate_trajectory(
+        datasets::to_trajectory(sequence.gt_poses()), datasets::to_trajectory(poses), std::nullopt,
+        metrics::EvaluationOptions{});
     const double n = std::max<std::size_t>(1, steps.size());
     report["odometry"] = {{"status_counts", status_counts},
                           {"features_ms_per_frame", features_ms / n},

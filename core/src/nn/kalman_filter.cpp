@@ -33,6 +33,16 @@ torch::Tensor wrap_angles(const torch::Tensor& rad) {
   return torch::atan2(torch::sin(rad), torch::cos(rad));
 }
 
+namespace {
+
+// Poses (..., 3) with their last coordinate, the angle, wrapped.
+torch::Tensor wrap_theta(const torch::Tensor& poses) {
+  const int64_t d = poses.dim() - 1;
+  return torch::stack({poses.select(d, 0), poses.select(d, 1), wrap_angles(poses.select(d, 2))}, d);
+}
+
+}  // namespace
+
 torch::Tensor boxplus(const torch::Tensor& x, const torch::Tensor& offset) {
   check_rows(x, "boxplus: x");
   check_rows(offset, "boxplus: offset");
@@ -77,17 +87,12 @@ KalmanState kf_update(const KalmanState& predicted, const torch::Tensor& offset,
   check_covariances(predicted.covariance, b, "kf_update: predicted covariance");
   check_covariances(offset_covariance, b, "kf_update: offset covariance");
   const torch::Tensor z = boxplus(predicted.mean, offset);
-  torch::Tensor innovation = z - predicted.mean;
-  innovation = torch::stack(
-      {innovation.select(1, 0), innovation.select(1, 1), wrap_angles(innovation.select(1, 2))}, 1);
+  const torch::Tensor innovation = wrap_theta(z - predicted.mean);
   const torch::Tensor s = predicted.covariance + offset_covariance;
   // K = Σ̄ S⁻¹, as the solution of S Kᵀ = Σ̄ᵀ (S and Σ̄ symmetric).
   const torch::Tensor gain = torch::linalg_solve(s, predicted.covariance).transpose(1, 2);
   KalmanState out;
-  const torch::Tensor mean =
-      predicted.mean + torch::matmul(gain, innovation.unsqueeze(2)).squeeze(2);
-  out.mean =
-      torch::stack({mean.select(1, 0), mean.select(1, 1), wrap_angles(mean.select(1, 2))}, 1);
+  out.mean = wrap_theta(predicted.mean + torch::matmul(gain, innovation.unsqueeze(2)).squeeze(2));
   const torch::Tensor eye = torch::eye(3, predicted.covariance.options()).expand({b, 3, 3});
   const torch::Tensor i_k = eye - gain;
   const torch::Tensor r =
@@ -108,8 +113,7 @@ torch::Tensor l3_loss(const torch::Tensor& estimates, const torch::Tensor& covar
         "l3_loss: estimates and truth (k, B, 3), covariances (k, B, 3, 3); got " +
         std::string(c10::str(estimates.sizes())) + ", " + std::string(c10::str(truth.sizes())) +
         ", " + std::string(c10::str(covariances.sizes())));
-  torch::Tensor e = estimates - truth;
-  e = torch::stack({e.select(2, 0), e.select(2, 1), wrap_angles(e.select(2, 2))}, 2);
+  const torch::Tensor e = wrap_theta(estimates - truth);
   const torch::Tensor solved = torch::linalg_solve(covariances, e.unsqueeze(3)).squeeze(3);
   const torch::Tensor mahalanobis = (e * solved).sum(2);
   return (mahalanobis + det_weight * torch::linalg_det(covariances)).mean();
