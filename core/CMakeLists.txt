@@ -8,10 +8,13 @@ add_library(rall_core STATIC
   src/safetensors.cpp
   src/npy.cpp
   src/model_config.cpp
+  src/model_inputs.cpp
+  src/model_file_config.cpp
   src/odometry/radar_features.cpp
   src/odometry/icp.cpp
   src/odometry/radar_odometry.cpp
   src/odometry/radar_odometry_params.cpp
+  src/filter/particle_filter.cpp
 )
 target_include_directories(rall_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(rall_core PUBLIC cxx_std_17)
@@ -33,6 +36,12 @@ add_library(rall_core_nn STATIC
   src/nn/offset_distribution.cpp
   src/nn/rall_net.cpp
   src/nn/kalman_filter.cpp
+  src/training/training_options.cpp
+  src/training/training_samples.cpp
+  src/training/checkpoint.cpp
+  src/training/trainer.cpp
+  src/tracking/kalman_tracker.cpp
+  src/tracking/measurement_model.cpp
 )
 target_include_directories(rall_core_nn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rall_core_nn PUBLIC rall_core ${TORCH_LIBRARIES} PRIVATE rall_warnings)

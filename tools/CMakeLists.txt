@@ -6,7 +6,9 @@ add_library(rall_tools_lib STATIC
   lib/src/report_check.cpp
   lib/src/ro_table.cpp
   lib/src/trajectory_plot.cpp
+  lib/src/line_plot.cpp
   lib/src/sim_vs_real.cpp
+  lib/src/tracking_table.cpp
 )
 target_include_directories(rall_tools_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib/include)
 target_link_libraries(rall_tools_lib
@@ -18,6 +20,11 @@ target_compile_definitions(rall_tools_lib PRIVATE RALL_VERSION="${PROJECT_VERSIO
 add_executable(rall
   main.cpp
   cli_datasets.cpp
+  cli_localization.cpp
+  commands/sequence_inputs.cpp
+  commands/train.cpp
+  commands/track.cpp
+  commands/track_outputs.cpp
   commands/check.cpp
   commands/demo.cpp
   commands/embed.cpp

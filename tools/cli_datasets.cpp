@@ -10,6 +10,11 @@
 
 namespace rall::tools {
 
+namespace {
+constexpr const char* kDescribeOnlyHelp =
+    "Write sequence.json, GT and odometry only; frames render on demand when read";
+}  // namespace
+
 std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app) {
   std::vector<RegisteredCommand> out;
 
@@ -101,6 +106,7 @@ std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app) {
       ->check(CLI::ExistingFile);
   simulate->add_option("--name", sa->name, "Sequence name (default: the folder's)");
   simulate->add_option("--threads", sa->threads, "Render threads")->capture_default_str();
+  simulate->add_flag("--describe-only", sa->describe_only, kDescribeOnlyHelp);
   simulate->add_option("--out", sa->out, "Output sequence folder")->required();
   out.push_back({simulate, [sa] { return run_simulate(*sa); }});
 
@@ -117,6 +123,7 @@ std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app) {
   dbuild->add_option("--frames", db->frames, "A:B, half-open (default: all)");
   dbuild->add_option("--params", db->params, "Simulator parameters JSON")->check(CLI::ExistingFile);
   dbuild->add_option("--threads", db->threads, "Render threads")->capture_default_str();
+  dbuild->add_flag("--describe-only", db->describe_only, kDescribeOnlyHelp);
   out.push_back({dbuild, [db] { return run_dataset_build(*db); }});
 
   auto dn = std::make_shared<DatasetInitArgs>();

@@ -13,5 +13,7 @@ struct RegisteredCommand {
 
 // Simulation, datasets, maps and worlds (tools/cli_datasets.cpp).
 std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app);
+// Training, tracking and search (tools/cli_localization.cpp).
+std::vector<RegisteredCommand> register_localization_commands(CLI::App& app);
 
 }  // namespace rall::tools

@@ -1,14 +1,17 @@
 // `rall`: the command line of the radar-localization harness.
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
 
 #include "cli_registry.hpp"
 #include "commands/commands.hpp"
 #include "rall/metrics/input_error.hpp"
 #include "rall/tools/provenance.hpp"
+#include "rall/tools/tracking_table.hpp"
 
 int main(int argc, char** argv) {
   using namespace rall::tools;
+  namespace fs = std::filesystem;
   set_command_line(argc, argv);
   CLI::App app{"rall: radar localization on lidar maps, evaluation and benchmark harness"};
   app.require_subcommand(1);
@@ -44,6 +47,16 @@ int main(int argc, char** argv) {
       ->required();
   table_ro->add_option("--paper", ro.paper, "paper_values.json (default: results/ of the source)");
   table_ro->add_option("--threads", ro.threads, "Worker threads")->capture_default_str();
+  std::string tracking_runs, tracking_out, tracking_paper;
+  auto* table_tracking =
+      table->add_subcommand("tracking", "Global-trajectory table from `rall track` runs");
+  table_tracking->add_option("--runs", tracking_runs, "Folder of run folders (report.json each)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  table_tracking->add_option("--out", tracking_out, "Folder for tracking_table.json and .md")
+      ->required();
+  table_tracking->add_option("--paper", tracking_paper,
+                             "paper_values.json (default: results/ of the source)");
 
   CheckArgs ck;
   auto* check = app.add_subcommand("check", "Compare a report with a committed baseline");
@@ -108,14 +121,20 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
 
-  const auto dataset_commands = register_dataset_commands(app);
+  auto registered_commands = register_dataset_commands(app);
+  for (auto& c : register_localization_commands(app)) registered_commands.push_back(c);
 
   CLI11_PARSE(app, argc, argv);
   try {
-    for (const auto& registered : dataset_commands)
+    for (const auto& registered : registered_commands)
       if (*registered.command) return registered.run();
     if (*evaluate) return run_evaluate(ev);
     if (*table_ro) return run_table_ro(ro);
+    if (*table_tracking)
+      return run_table_tracking(tracking_runs, tracking_out,
+                                tracking_paper.empty()
+                                    ? fs::path(RALL_SOURCE_DIR) / "results" / "paper_values.json"
+                                    : fs::path(tracking_paper));
     if (*check) return run_check(ck);
     if (*embed) return run_embed(em);
     if (*demo_cmd) return run_demo(demo);

@@ -186,10 +186,11 @@ SimulationSummary write_simulated_sequence(const SimulationRequest& r, const fs:
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, r.threads); ++t) pool.emplace_back(worker);
+  if (r.render_frames)
+    for (int t = 0; t < std::max(1, r.threads); ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
   summary.rendered = rendered;
-  summary.kept = (r.end - r.first) - rendered;
+  summary.kept = r.render_frames ? (r.end - r.first) - rendered : 0;
 
   write_pose2_file(dir / "route.txt", r.route);
   if (!r.odometry.empty())

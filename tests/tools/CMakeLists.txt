@@ -1,5 +1,6 @@
 rall_add_test(test_tools
   test_report_check.cpp
+  test_tracking_table.cpp
   LIBS rall_tools_lib)
 
 # The RO table regenerated from the release data and checked against the committed baseline.

@@ -90,6 +90,7 @@ int run_simulate(const SimulateArgs& args) {
   r.seed = args.seed;
   r.params = load_sim_params(args.params);
   r.threads = args.threads;
+  r.render_frames = !args.describe_only;
   return simulate(r, args.out);
 }
 
@@ -124,6 +125,7 @@ int run_dataset_build(const DatasetBuildArgs& args) {
   r.seed = named->seed;
   r.params = load_sim_params(args.params);
   r.threads = args.threads;
+  r.render_frames = !args.describe_only;
   const double mb_per_frame = 0.45;  // measured on simulated frames of both layouts
   std::cout << "rall dataset build: " << named->name << " from " << named->release.name
             << (named->release.training_only ? " (training only)" : "") << ", about "

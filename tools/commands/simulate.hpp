@@ -13,12 +13,14 @@ struct SimulateArgs {
   std::string name;
   uint64_t seed = 1;
   int threads = 2;
+  bool describe_only = false;
 };
 int run_simulate(const SimulateArgs& args);
 
 struct DatasetBuildArgs {
   std::string name, data, out, frames, params;
   int threads = 2;
+  bool describe_only = false;
 };
 int run_dataset_build(const DatasetBuildArgs& args);
 

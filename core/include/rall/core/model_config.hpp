@@ -8,6 +8,7 @@
 //   quick    256 px, 0.5 m/px, 5x5x5 over +-4 m / +-4 deg, k = 8 (real time on a CPU)
 //   ablation-3 / ablation-9   the paper's ablation grids: 3^3 over +-2 m / +-2 deg and 9^3 over
 //            +-6 m / +-6 deg (512 px, 0.25 m/px)
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -52,5 +53,9 @@ nlohmann::json to_json(const ModelConfig& config);
 ModelConfig config_from_json(const nlohmann::json& j, const std::string& source = "config");
 // A preset name, or the path of a JSON file.
 ModelConfig load_config(const std::string& preset_or_path);
+
+// The config stored in a model file's safetensors metadata (what the trainer writes). Throws
+// std::invalid_argument naming the file when it has none.
+ModelConfig model_file_config(const std::filesystem::path& model);
 
 }  // namespace rall::core

@@ -36,8 +36,8 @@ PolarScan render_as_written(const RadarSimulator& simulator, int route_frame,
 
 struct SimulationRequest {
   std::string name;
-  std::filesystem::path map_json;     // the map the world is built from (absolute or relative)
-  std::filesystem::path route_file;   // the full GT route, x y theta per line, map frame
+  std::filesystem::path map_json;    // the map the world is built from (absolute or relative)
+  std::filesystem::path route_file;  // the full GT route, x y theta per line, map frame
   // Optional: map cells whose structure is vegetation (penetrable, weak), a PNG of the map's
   // size, as the world generator writes it.
   std::filesystem::path vegetation_png;
@@ -49,6 +49,9 @@ struct SimulationRequest {
   uint64_t seed = 1;
   RadarSimParams params;
   int threads = 2;
+  // false: write the description, GT and odometry only; frames are then rendered on demand
+  // when read (Sequence::scan), the same bytes as written ones.
+  bool render_frames = true;
   // Called after each frame with (frames done, frames in all).
   std::function<void(int, int)> progress;
 };

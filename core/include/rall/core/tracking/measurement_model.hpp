@@ -1,0 +1,43 @@
+#pragma once
+// The measurement of one frame for the trackers, without LibTorch in the interface: the offset
+// distribution of the scan against the map cropped at the prior pose `at`.
+//   network: the learned model F_{m,r,l,p} (a model file with its config);
+//   mad:     the non-learned baseline: identity embeddings, the cost volume's warp, and the mean
+//            absolute difference per candidate; the softmin runs on the differences divided by
+//            their standard deviation over the candidates (a fixed, scale-free temperature:
+//            raw image differences are too small for a softmin to be anything but flat).
+#include <Eigen/Core>
+#include <filesystem>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <vector>
+
+#include "rall/core/filter/particle_filter.hpp"
+#include "rall/core/model_config.hpp"
+#include "rall/core/pose2.hpp"
+
+namespace rall::core {
+
+struct OffsetMeasurement {
+  Pose2 mean;                // the expected offset d (x̄ ⊞ d is the measured pose)
+  Eigen::Vector3d variance;  // of dx [m²], dy [m²], dθ [rad²], from the marginals
+  OffsetVolume volume;       // V over the candidate grid, at the prior pose
+};
+
+class MeasurementModel {
+ public:
+  virtual ~MeasurementModel() = default;
+  // scan, map_crop: CV_32F, config().image_px square (rall/core/model_inputs.hpp).
+  virtual OffsetMeasurement measure(const cv::Mat& scan, const cv::Mat& map_crop,
+                                    const Pose2& at) = 0;
+  virtual const ModelConfig& config() const = 0;
+};
+
+// Loads a model file (config from its metadata unless `config` is given); sets the torch threads.
+std::unique_ptr<MeasurementModel> make_network_measurement(const std::filesystem::path& weights,
+                                                           const std::optional<ModelConfig>& config,
+                                                           int threads);
+std::unique_ptr<MeasurementModel> make_mad_measurement(const ModelConfig& config, int threads);
+
+}  // namespace rall::core

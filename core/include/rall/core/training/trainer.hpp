@@ -1,0 +1,84 @@
+#pragma once
+// Training of the measurement model (no LibTorch in this interface):
+//   stage l12: single frames, the map cropped at a random offset from GT within the candidate
+//              range (uniform per axis), loss L1 + L2 (paper Sec. III-B);
+//   stage l3:  runs of config.l3_run_frames consecutive frames through the differentiable
+//              Kalman filter from a random start offset, loss L1 + L2 of every update plus L3.
+// Adam with a step-decayed learning rate. A fixed validation set (offsets drawn once from the
+// seed, on validation frames) is scored by the mean absolute error per axis.
+//
+// OUT holds config.json, training.json, log.jsonl (one JSON object per step), checkpoint.* (the
+// model, the optimiser state and checkpoint.json, each written to a temporary file and renamed;
+// checkpoint.json last, so it names a complete checkpoint), best.safetensors (lowest validation
+// error) and model.safetensors (the last step). Every step's samples derive from (seed, step)
+// alone, so a resumed run repeats the uninterrupted run's losses for the same thread count.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "rall/core/model_config.hpp"
+#include "rall/core/pose2.hpp"
+
+namespace rall::core::training {
+
+struct TrainingOptions {
+  std::string stage = "l12";  // l12 | l3
+  int64_t steps = 20000;      // total, counting steps done before a resume
+  int batch = 1;
+  double learning_rate = 1e-4;
+  double lr_decay = 0.5;  // the rate is multiplied by this every lr_decay_every steps
+  int64_t lr_decay_every = 8000;
+  int64_t checkpoint_every = 100;
+  int64_t validate_every = 500;
+  int validation_samples = 48;
+  // Stop once the validation error changed by less than this fraction over the last
+  // early_stop_window steps (0 disables).
+  double early_stop_change = 0.05;
+  int64_t early_stop_window = 2000;
+  double l12_weight_in_l3 = 1.0;  // stage l3: weight of the per-update L1 + L2 next to L3
+  uint64_t seed = 1;
+  int threads = 2;
+};
+
+nlohmann::json to_json(const TrainingOptions& options);
+// Unknown keys are rejected by name.
+TrainingOptions training_options_from_json(const nlohmann::json& j, const std::string& source);
+
+// What the trainer reads: frames to draw from and the model's two inputs of a sample
+// (CV_32F, image_px square, [0, 1]; see rall/core/model_inputs.hpp).
+struct TrainingData {
+  std::string description;  // e.g. the sequence name, for training.json
+  std::vector<int> train_frames, validation_frames;
+  std::function<Pose2(int frame)> gt;
+  std::function<cv::Mat(int frame)> scan;
+  std::function<cv::Mat(const Pose2& pose)> map_crop;
+  // Stage l3: odometry step from frame i to i + 1 (release convention), for i in the frames.
+  std::function<Pose2(int frame)> odometry;
+};
+
+struct TrainingRun {
+  std::filesystem::path out_dir;
+  std::filesystem::path init_weights;  // "" : random init (only when not resuming)
+  bool init_is_embedding_only = true;  // init holds only the embedding networks
+  bool resume = false;
+  bool quiet = false;  // no progress line
+};
+
+struct TrainingResult {
+  int64_t steps_done = 0;
+  bool early_stopped = false;
+  double best_validation_error = 0.0;  // mean of the per-axis errors (m, m, deg)
+  int64_t best_step = 0;
+};
+
+// Throws std::invalid_argument on bad options or data, std::runtime_error on an OUT that
+// already holds a checkpoint without `resume`, or one whose options differ from these.
+TrainingResult train(const ModelConfig& config, const TrainingOptions& options,
+                     const TrainingData& data, const TrainingRun& run);
+
+}  // namespace rall::core::training

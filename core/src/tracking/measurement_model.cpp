@@ -1,0 +1,102 @@
+#include "rall/core/tracking/measurement_model.hpp"
+
+#include <torch/torch.h>
+
+#include <stdexcept>
+
+#include "rall/core/nn/rall_net.hpp"
+
+namespace rall::core {
+
+namespace {
+
+torch::Tensor image_tensor(const cv::Mat& m, int size, const char* what) {
+  if (m.type() != CV_32FC1 || m.rows != size || m.cols != size || !m.isContinuous())
+    throw std::invalid_argument(std::string("measurement: the ") + what + " must be CV_32F " +
+                                std::to_string(size) + " x " + std::to_string(size) + ", got " +
+                                std::to_string(m.cols) + " x " + std::to_string(m.rows));
+  return torch::from_blob(const_cast<float*>(m.ptr<float>()), {1, 1, size, size}, torch::kFloat32)
+      .clone();
+}
+
+OffsetMeasurement to_measurement(const nn::OffsetDistribution& d, const ModelConfig& config,
+                                 const Pose2& at) {
+  const torch::Tensor mean = d.mean[0].to(torch::kFloat64).contiguous();
+  const torch::Tensor var = d.variance[0].to(torch::kFloat64).contiguous();
+  OffsetMeasurement m;
+  m.mean = {mean[0].item<double>(), mean[1].item<double>(), mean[2].item<double>()};
+  m.variance = {var[0].item<double>(), var[1].item<double>(), var[2].item<double>()};
+  const torch::Tensor p = d.log_volume[0].exp().contiguous().to(torch::kFloat32).flatten();
+  m.volume.at = at;
+  m.volume.probability.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
+  m.volume.steps = config.offset_steps;
+  m.volume.range_m = config.offset_range_m;
+  m.volume.range_rad = config.offset_range_deg * M_PI / 180.0;
+  return m;
+}
+
+class NetworkMeasurement : public MeasurementModel {
+ public:
+  explicit NetworkMeasurement(nn::RallNet net) : net_(std::move(net)) { net_->eval(); }
+  OffsetMeasurement measure(const cv::Mat& scan, const cv::Mat& map_crop,
+                            const Pose2& at) override {
+    torch::NoGradGuard no_grad;
+    const int s = net_->config.image_px;
+    return to_measurement(
+        net_->forward(image_tensor(scan, s, "scan"), image_tensor(map_crop, s, "map crop")),
+        net_->config, at);
+  }
+  const ModelConfig& config() const override { return net_->config; }
+
+ private:
+  nn::RallNet net_;
+};
+
+class MadMeasurement : public MeasurementModel {
+ public:
+  explicit MadMeasurement(const ModelConfig& config)
+      : config_(config), grid_(nn::offset_grid_of(config)) {}
+  OffsetMeasurement measure(const cv::Mat& scan, const cv::Mat& map_crop,
+                            const Pose2& at) override {
+    torch::NoGradGuard no_grad;
+    const int s = config_.image_px;
+    const torch::Tensor diff =
+        nn::difference(image_tensor(scan, s, "scan"), image_tensor(map_crop, s, "map crop"), grid_,
+                       config_.res_m_per_px, config_.sampling, true);
+    const torch::Tensor mad = diff.abs().mean({2, 3});  // (1, n)
+    const torch::Tensor scaled = (mad - mad.mean()) / (mad.std() + 1e-12);
+    return to_measurement(nn::distribution_from_differences(scaled, grid_), config_, at);
+  }
+  const ModelConfig& config() const override { return config_; }
+
+ private:
+  ModelConfig config_;
+  nn::OffsetGrid grid_;
+};
+
+}  // namespace
+
+std::unique_ptr<MeasurementModel> make_network_measurement(const std::filesystem::path& weights,
+                                                           const std::optional<ModelConfig>& config,
+                                                           int threads) {
+  torch::set_num_threads(threads);
+  nn::RallNet net = nn::load_model(weights, config);
+  if (config) {
+    nlohmann::json have = to_json(net->config), want = to_json(*config);
+    for (const char* free_key : {"threads", "device", "preset"}) {
+      have.erase(free_key);
+      want.erase(free_key);
+    }
+    if (have != want)
+      throw std::invalid_argument(weights.string() + ": its config " + have.dump() +
+                                  " differs from the requested " + want.dump());
+  }
+  return std::make_unique<NetworkMeasurement>(std::move(net));
+}
+
+std::unique_ptr<MeasurementModel> make_mad_measurement(const ModelConfig& config, int threads) {
+  torch::set_num_threads(threads);
+  return std::make_unique<MadMeasurement>(config);
+}
+
+}  // namespace rall::core

@@ -1,0 +1,58 @@
+#include <set>
+#include <stdexcept>
+
+#include "rall/core/training/trainer.hpp"
+
+namespace rall::core::training {
+
+nlohmann::json to_json(const TrainingOptions& o) {
+  return {{"stage", o.stage},
+          {"steps", o.steps},
+          {"batch", o.batch},
+          {"learning_rate", o.learning_rate},
+          {"lr_decay", o.lr_decay},
+          {"lr_decay_every", o.lr_decay_every},
+          {"checkpoint_every", o.checkpoint_every},
+          {"validate_every", o.validate_every},
+          {"validation_samples", o.validation_samples},
+          {"early_stop_change", o.early_stop_change},
+          {"early_stop_window", o.early_stop_window},
+          {"l12_weight_in_l3", o.l12_weight_in_l3},
+          {"seed", o.seed},
+          {"threads", o.threads}};
+}
+
+TrainingOptions training_options_from_json(const nlohmann::json& j, const std::string& source) {
+  if (!j.is_object()) throw std::invalid_argument(source + ": training options must be an object");
+  TrainingOptions o;
+  const nlohmann::json defaults = to_json(o);
+  for (const auto& [key, value] : j.items())
+    if (!defaults.contains(key))
+      throw std::invalid_argument(source + ": unknown key '" + key + "'");
+  auto read = [&](const char* key, auto& field) {
+    if (!j.contains(key)) return;
+    try {
+      field = j.at(key).get<std::decay_t<decltype(field)>>();
+    } catch (const nlohmann::json::exception&) {
+      throw std::invalid_argument(source + ": key '" + key + "' has the wrong type (" +
+                                  j.at(key).dump() + ")");
+    }
+  };
+  read("stage", o.stage);
+  read("steps", o.steps);
+  read("batch", o.batch);
+  read("learning_rate", o.learning_rate);
+  read("lr_decay", o.lr_decay);
+  read("lr_decay_every", o.lr_decay_every);
+  read("checkpoint_every", o.checkpoint_every);
+  read("validate_every", o.validate_every);
+  read("validation_samples", o.validation_samples);
+  read("early_stop_change", o.early_stop_change);
+  read("early_stop_window", o.early_stop_window);
+  read("l12_weight_in_l3", o.l12_weight_in_l3);
+  read("seed", o.seed);
+  read("threads", o.threads);
+  return o;
+}
+
+}  // namespace rall::core::training

@@ -1,0 +1,71 @@
+#include "training_samples.hpp"
+
+#include <stdexcept>
+
+namespace rall::core::training {
+
+namespace {
+
+constexpr uint64_t kTrainStream = 0x7472616e;  // distinct streams for training and validation
+constexpr uint64_t kValidationStream = 0x76616c69;
+
+uint64_t splitmix64(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
+SampleRandom::SampleRandom(uint64_t seed, uint64_t stream, uint64_t index)
+    : engine_(splitmix64(splitmix64(splitmix64(seed) ^ stream) ^ index)) {}
+
+double SampleRandom::uniform() {
+  return static_cast<double>(engine_() >> 11) * 0x1.0p-53;
+}
+
+double SampleRandom::uniform(double lo, double hi) {
+  return lo + (hi - lo) * uniform();
+}
+
+std::size_t SampleRandom::index(std::size_t count) {
+  return std::min(count - 1, static_cast<std::size_t>(uniform() * static_cast<double>(count)));
+}
+
+Pose2 random_offset(SampleRandom& random, const ModelConfig& config, double fraction) {
+  const double r = config.offset_range_m * fraction;
+  const double rt = config.offset_range_deg * fraction * M_PI / 180.0;
+  Pose2 d;
+  d.x = random.uniform(-r, r);
+  d.y = random.uniform(-r, r);
+  d.theta = random.uniform(-rt, rt);
+  return d;
+}
+
+OffsetSample training_sample(uint64_t seed, int64_t step, int slot, const std::vector<int>& frames,
+                             const ModelConfig& config) {
+  if (frames.empty()) throw std::invalid_argument("training_sample: no training frames");
+  SampleRandom random(seed, kTrainStream, static_cast<uint64_t>(step) * 1024 + slot);
+  OffsetSample s;
+  s.frame = frames[random.index(frames.size())];
+  s.offset = random_offset(random, config);
+  return s;
+}
+
+std::vector<OffsetSample> validation_samples(uint64_t seed, int count,
+                                             const std::vector<int>& frames,
+                                             const ModelConfig& config) {
+  if (frames.empty()) throw std::invalid_argument("validation_samples: no validation frames");
+  std::vector<OffsetSample> out;
+  for (int i = 0; i < count; ++i) {
+    SampleRandom random(seed, kValidationStream, i);
+    OffsetSample s;
+    s.frame = frames[random.index(frames.size())];
+    s.offset = random_offset(random, config);
+    out.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace rall::core::training

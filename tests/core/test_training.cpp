@@ -1,0 +1,190 @@
+// Training and tracking pieces on a synthetic map: model inputs, the trainer's checkpoints,
+// resume and determinism, the Kalman tracker's NIS, and the MAD measurement's peak.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgproc.hpp>
+
+#include "rall/core/model_inputs.hpp"
+#include "rall/core/tracking/kalman_tracker.hpp"
+#include "rall/core/tracking/measurement_model.hpp"
+#include "rall/core/training/trainer.hpp"
+
+using namespace rall::core;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A 400 m square map at 0.5 m/px with random blocks and lines (asymmetric structure).
+struct SyntheticMap {
+  cv::Mat image;
+  MapInfo info;
+  SyntheticMap() {
+    image = cv::Mat::zeros(800, 800, CV_8UC1);
+    cv::RNG rng(11);
+    for (int k = 0; k < 500; ++k) {
+      const cv::Point a(rng.uniform(0, 800), rng.uniform(0, 800));
+      cv::rectangle(image, a, a + cv::Point(rng.uniform(2, 12), rng.uniform(2, 30)),
+                    cv::Scalar(255), cv::FILLED);
+    }
+    info.res_m = 0.5;
+    info.convention_abcd = {-200, 200, -200, 200};
+    info.width_px = info.height_px = 800;
+  }
+};
+
+ModelConfig small_config() {
+  ModelConfig c = preset_config("ablation-3");
+  c.image_px = 64;
+  c.patch_grid = 2;
+  c.res_m_per_px = 1.0;
+  c.offset_range_m = 3.0;
+  c.offset_range_deg = 3.0;
+  c.threads = 1;
+  return c;
+}
+
+training::TrainingData synthetic_data(const SyntheticMap& m, const ModelConfig& c) {
+  training::TrainingData d;
+  d.description = "synthetic";
+  for (int i = 0; i < 40; ++i) d.train_frames.push_back(i);
+  for (int i = 40; i < 50; ++i) d.validation_frames.push_back(i);
+  d.gt = [](int f) { return Pose2{-80.0 + 3.0 * f, 10.0 * std::sin(0.1 * f), 0.05 * f}; };
+  d.scan = [&m, c, gt = d.gt](int f) { return model_map_crop(m.image, m.info, gt(f), c); };
+  d.map_crop = [&m, c](const Pose2& p) { return model_map_crop(m.image, m.info, p, c); };
+  d.odometry = [gt = d.gt](int f) { return between(gt(f), gt(f + 1)); };
+  return d;
+}
+
+std::vector<double> logged_losses(const fs::path& log) {
+  std::vector<double> out;
+  std::ifstream in(log);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto j = nlohmann::json::parse(line);
+    if (j.contains("loss")) out.push_back(j["loss"].get<double>());
+  }
+  return out;
+}
+
+training::TrainingOptions few_steps(int64_t steps) {
+  training::TrainingOptions o;
+  o.steps = steps;
+  o.batch = 2;
+  o.learning_rate = 1e-3;
+  o.checkpoint_every = 2;
+  o.validate_every = 2;
+  o.validation_samples = 4;
+  o.threads = 1;
+  o.seed = 5;
+  return o;
+}
+
+}  // namespace
+
+TEST(ModelInputs, PriorForOffsetIsUndoneByBoxplus) {
+  const Pose2 truth{12.0, -4.0, 2.9};
+  const Pose2 d{1.5, -2.5, 0.04};
+  const Pose2 back = boxplus(prior_for_offset(truth, d), d);
+  EXPECT_NEAR(back.x, truth.x, 1e-12);
+  EXPECT_NEAR(back.y, truth.y, 1e-12);
+  EXPECT_NEAR(wrap_angle(back.theta - truth.theta), 0.0, 1e-12);
+}
+
+TEST(ModelInputs, AreaDownsampleAveragesBlocks) {
+  cv::Mat fine = cv::Mat::zeros(8, 8, CV_8UC1);
+  fine(cv::Rect(0, 0, 2, 2)).setTo(255);  // one full block
+  fine.at<uint8_t>(2, 2) = 255;           // a quarter of the next diagonal block
+  const cv::Mat out = area_downsample(fine, 4, 2);
+  ASSERT_EQ(out.type(), CV_32FC1);
+  EXPECT_FLOAT_EQ(out.at<float>(0, 0), 1.0f);
+  EXPECT_FLOAT_EQ(out.at<float>(1, 1), 0.25f);
+  EXPECT_FLOAT_EQ(out.at<float>(0, 1), 0.0f);
+  EXPECT_THROW(area_downsample(fine, 3, 2), std::invalid_argument);
+  EXPECT_EQ(supersampling_factor(0.5, 0.25), 2);
+  EXPECT_EQ(supersampling_factor(0.25, 0.25), 1);
+}
+
+TEST(Trainer, ResumedRunRepeatsTheUninterruptedLosses) {
+  const SyntheticMap m;
+  const ModelConfig c = small_config();
+  const auto data = synthetic_data(m, c);
+  const fs::path root = fs::path(::testing::TempDir()) / "rall_trainer_resume";
+  fs::remove_all(root);
+  training::TrainingRun straight{root / "straight", "", true, false, true};
+  training::train(c, few_steps(4), data, straight);
+  training::TrainingRun split{root / "split", "", true, false, true};
+  training::train(c, few_steps(2), data, split);
+  // A second run into the same folder without resume is refused.
+  EXPECT_THROW(training::train(c, few_steps(4), data, split), std::runtime_error);
+  split.resume = true;
+  training::train(c, few_steps(4), data, split);
+  const auto a = logged_losses(root / "straight" / "log.jsonl");
+  const auto b = logged_losses(root / "split" / "log.jsonl");
+  ASSERT_EQ(a.size(), 4u);
+  ASSERT_EQ(b.size(), 4u);
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-6 * std::abs(a[i]));
+  for (const char* f : {"checkpoint.json", "checkpoint.safetensors", "checkpoint.optim.pt",
+                        "best.safetensors", "model.safetensors", "config.json", "training.json"})
+    EXPECT_TRUE(fs::exists(root / "split" / f)) << f;
+  // Resuming with different sampling options is refused by name.
+  auto other = few_steps(6);
+  other.seed = 6;
+  EXPECT_THROW(training::train(c, other, data, split), std::runtime_error);
+}
+
+TEST(Trainer, StageL3RunsThroughTheFilter) {
+  const SyntheticMap m;
+  ModelConfig c = small_config();
+  c.l3_run_frames = 3;
+  const auto data = synthetic_data(m, c);
+  const fs::path out = fs::path(::testing::TempDir()) / "rall_trainer_l3";
+  fs::remove_all(out);
+  auto o = few_steps(2);
+  o.stage = "l3";
+  training::train(c, o, data, {out, "", true, false, true});
+  std::ifstream in(out / "log.jsonl");
+  std::string line, last;
+  while (std::getline(in, line)) last = line;
+  const auto j = nlohmann::json::parse(last);
+  ASSERT_TRUE(j.contains("l3"));
+  EXPECT_TRUE(std::isfinite(j["l3"].get<double>()));
+}
+
+TEST(KalmanTracker, NisOfAConsistentMeasurementIsItsMahalanobisDistance) {
+  KalmanTracker kf;
+  kf.initialize({1.0, 2.0, 0.3}, Eigen::Matrix3d::Identity());
+  const Pose2 offset{0.5, -1.0, 0.1};
+  const Eigen::Vector3d var(1.0, 1.0, 1.0);
+  kf.update(offset, var);
+  // z - x̄ for Eq. 1 at x̄ = (1, 2, 0.3): translation rotated by 0.4, heading 0.1; S = 2 I.
+  const double c = std::cos(0.4), s = std::sin(0.4);
+  const Eigen::Vector3d nu(c * 0.5 + s * 1.0, s * 0.5 - c * 1.0, 0.1);
+  EXPECT_NEAR(kf.last_nis(), nu.squaredNorm() / 2.0, 1e-9);
+  // Equal covariances: the estimate lands halfway.
+  EXPECT_NEAR(kf.mean().x, 1.0 + nu.x() / 2, 1e-9);
+  EXPECT_NEAR(kf.covariance()(0, 0), 0.5, 1e-9);
+}
+
+TEST(MadMeasurement, PeaksAtTheOffsetThatUndoesThePerturbation) {
+  const SyntheticMap m;
+  ModelConfig c = preset_config("quick");
+  c.image_px = 128;
+  c.patch_grid = 4;
+  c.threads = 1;
+  const auto mad = make_mad_measurement(c, 1);
+  const Pose2 truth{10.0, -20.0, 0.6};
+  const Pose2 d{2.0, -4.0, 2.0 * M_PI / 180.0};  // grid values of the quick 5^3 grid
+  const Pose2 prior = prior_for_offset(truth, d);
+  const OffsetMeasurement r = mad->measure(model_map_crop(m.image, m.info, truth, c),
+                                           model_map_crop(m.image, m.info, prior, c), prior);
+  const auto best = std::max_element(r.volume.probability.begin(), r.volume.probability.end()) -
+                    r.volume.probability.begin();
+  const int n = c.offset_steps;
+  EXPECT_EQ(best / (n * n), 3);  // dx = +2 of {-4, -2, 0, 2, 4}
+  EXPECT_EQ((best / n) % n, 0);  // dy = -4
+  EXPECT_EQ(best % n, 3);        // dtheta = +2 deg
+  EXPECT_EQ(r.volume.probability.size(), static_cast<std::size_t>(n * n * n));
+}

@@ -1,0 +1,76 @@
+// CLI11 wiring of the localization subcommands: train (and, as they land, track and search).
+#include <memory>
+
+#include "cli_registry.hpp"
+#include "commands/localization.hpp"
+
+namespace rall::tools {
+
+std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
+  std::vector<RegisteredCommand> out;
+
+  auto ta = std::make_shared<TrainArgs>();
+  auto* train = app.add_subcommand("train", "Train the measurement model (stage l12 or l3)");
+  train->add_option("--stage", ta->stage, "l12 (L1 + L2) | l3 (through the Kalman filter)")
+      ->check(CLI::IsMember({"l12", "l3"}))
+      ->capture_default_str();
+  train->add_option("--preset", ta->preset, "quick | paper | release | ... | CONFIG.json")
+      ->capture_default_str();
+  train->add_option("--train", ta->train, "Training sequence folder (sequence.json)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  train->add_option("--train-frames", ta->train_frames, "A:B, half-open")->capture_default_str();
+  train->add_option("--val-frames", ta->val_frames,
+                    "A:B of the same sequence (default: every frame outside --train-frames)");
+  train->add_option("--init", ta->init, "Initial weights (safetensors)")->check(CLI::ExistingFile);
+  train->add_flag("--init-full-model", ta->init_full_model,
+                  "--init holds a whole model (stage l3 from stage l12), not only embeddings");
+  train->add_option("--out", ta->out, "Output folder (checkpoints, log, model)")->required();
+  train->add_option("--steps", ta->steps, "Total steps")->capture_default_str();
+  train->add_option("--threads", ta->threads, "Torch threads")->capture_default_str();
+  train->add_option("--batch", ta->batch, "Samples (l12) or runs (l3) per step")
+      ->capture_default_str();
+  train->add_option("--lr", ta->lr, "Adam learning rate")->capture_default_str();
+  train->add_option("--seed", ta->seed, "Seed of the samples")->capture_default_str();
+  train->add_option("--validate-every", ta->validate_every, "Steps")->capture_default_str();
+  train->add_option("--checkpoint-every", ta->checkpoint_every, "Steps")->capture_default_str();
+  train->add_flag("--resume", ta->resume, "Continue from OUT's checkpoint");
+  out.push_back({train, [ta] { return run_train(*ta); }});
+
+  auto tr = std::make_shared<TrackArgs>();
+  auto* track = app.add_subcommand("track", "Localize over a sequence (pose tracking from GT)");
+  track->add_option("--sequence", tr->sequence, "Sequence folder (sequence.json)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  track->add_option("--weights", tr->weights, "Model file (rall train's model.safetensors)")
+      ->check(CLI::ExistingFile);
+  track->add_option("--preset", tr->preset,
+                    "Config (default: the model file's; quick for --measurement mad)");
+  track->add_option("--filter", tr->filter, "kf | mcl | ro (odometry alone)")
+      ->check(CLI::IsMember({"kf", "mcl", "ro"}))
+      ->capture_default_str();
+  track->add_option("--measurement", tr->measurement, "net (the model) | mad (baseline)")
+      ->check(CLI::IsMember({"net", "mad"}))
+      ->capture_default_str();
+  track->add_option("--odometry", tr->odometry, "icp (ours, on the frames) | file (sequence's)")
+      ->check(CLI::IsMember({"icp", "file"}))
+      ->capture_default_str();
+  track->add_option("--frames", tr->frames, "A:B, half-open (default: all)");
+  track->add_option("--out", tr->out, "Output folder")->required();
+  track->add_option("--label", tr->label,
+                    "Training of the weights: l12 | l12_l3 (default: "
+                    "from training.json beside them)");
+  track->add_option("--threads", tr->threads, "Torch threads")->capture_default_str();
+  track->add_option("--particles", tr->particles, "MCL particles")->capture_default_str();
+  track->add_option("--seed", tr->seed, "MCL seed")->capture_default_str();
+  track->add_option("--odom-sigma-m", tr->odom_sigma_m, "Sigma_m per step, x and y [m]")
+      ->capture_default_str();
+  track->add_option("--odom-sigma-deg", tr->odom_sigma_deg, "Sigma_m per step, heading [deg]")
+      ->capture_default_str();
+  track->add_flag("--quiet", tr->quiet, "No progress line");
+  out.push_back({track, [tr] { return run_track(*tr); }});
+
+  return out;
+}
+
+}  // namespace rall::tools

@@ -1,0 +1,36 @@
+#pragma once
+// Arguments of the localization subcommands: train, track, search.
+#include <string>
+
+namespace rall::tools {
+
+struct TrainArgs {
+  std::string stage = "l12", preset = "quick", train, train_frames = "0:7580", val_frames;
+  std::string init, out, options;
+  bool init_full_model = false;
+  long long steps = 20000;
+  int threads = 2, batch = 1;
+  double lr = 1e-4;
+  unsigned long long seed = 1;
+  long long validate_every = 500, checkpoint_every = 100;
+  bool resume = false;
+};
+int run_train(const TrainArgs& args);
+
+}  // namespace rall::tools
+
+namespace rall::tools {
+
+struct TrackArgs {
+  std::string sequence, weights, preset, filter = "kf", measurement = "net", frames, out;
+  std::string odometry = "icp";  // icp (our radar odometry on the frames) | file (the sequence's)
+  std::string label;             // training label for the report: l12 | l12_l3 | "" (from weights)
+  int threads = 2, particles = 500;
+  unsigned long long seed = 1;
+  double odom_sigma_m = 0.2, odom_sigma_deg = 1.0;  // Σ_m per step for tracking
+  double diverge_frames = 20;  // consecutive frames beyond the offset range that mean divergence
+  bool quiet = false;
+};
+int run_track(const TrackArgs& args);
+
+}  // namespace rall::tools

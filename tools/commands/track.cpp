@@ -1,0 +1,172 @@
+// `rall track`: pose tracking over a sequence with the Kalman filter, the particle filter or
+// odometry alone, the learned measurement model or the MAD baseline.
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "commands/localization.hpp"
+#include "commands/sequence_inputs.hpp"
+#include "commands/simulate.hpp"
+#include "commands/track_outputs.hpp"
+#include "rall/core/filter/particle_filter.hpp"
+#include "rall/core/odometry/radar_odometry.hpp"
+#include "rall/core/tracking/kalman_tracker.hpp"
+#include "rall/core/tracking/measurement_model.hpp"
+
+namespace rall::tools {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+core::ModelConfig tracking_config(const TrackArgs& args) {
+  if (args.measurement == "net") {
+    if (args.weights.empty()) throw std::invalid_argument("--measurement net needs --weights");
+    return args.preset.empty() ? core::model_file_config(args.weights)
+                               : core::load_config(args.preset);
+  }
+  return core::load_config(args.preset.empty() ? "quick" : args.preset);
+}
+
+std::string training_label(const TrackArgs& args) {
+  if (!args.label.empty() || args.measurement != "net") return args.label;
+  const fs::path training = fs::path(args.weights).parent_path() / "training.json";
+  if (!fs::exists(training)) return "";
+  std::ifstream in(training);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.contains("options")) return "";
+  return j["options"].value("stage", "") == "l3" ? "l12_l3" : "l12";
+}
+
+std::string method_label(const std::string& filter, const std::string& measurement,
+                         const std::string& training) {
+  if (filter == "ro") return "Our RO";
+  if (measurement == "mad") return filter == "kf" ? "MAD-KF" : "MAD-MCL";
+  if (filter == "mcl") return "MCL(F_L1+L2)";
+  return training == "l12_l3" ? "RaLL(F_L1+L2,L3)" : "RaLL(F_L1+L2)";
+}
+
+Eigen::Matrix3d step_covariance(const TrackArgs& args) {
+  const double s = args.odom_sigma_m, t = args.odom_sigma_deg * M_PI / 180.0;
+  return Eigen::Vector3d(s * s, s * s, t * t).asDiagonal();
+}
+
+}  // namespace
+
+int run_track(const TrackArgs& args) {
+  if (args.filter != "kf" && args.filter != "mcl" && args.filter != "ro")
+    throw std::invalid_argument("--filter must be kf, mcl or ro");
+  if (args.measurement != "net" && args.measurement != "mad")
+    throw std::invalid_argument("--measurement must be net or mad");
+  const bool measuring = args.filter != "ro";
+  const core::ModelConfig config = tracking_config(args);
+  std::unique_ptr<core::MeasurementModel> model;
+  if (measuring)
+    model = args.measurement == "net"
+                ? core::make_network_measurement(args.weights, config, args.threads)
+                : core::make_mad_measurement(config, args.threads);
+  SequenceInputs inputs(args.sequence, config);
+  const datasets::Sequence& sequence = inputs.sequence();
+  const auto [first, end] = parse_frame_span(args.frames, static_cast<int>(sequence.size()));
+  if (args.odometry == "file" && sequence.odometry().empty())
+    throw std::invalid_argument(args.sequence + ": --odometry file, but the sequence has none");
+  if (args.odometry != "file" && args.odometry != "icp")
+    throw std::invalid_argument("--odometry must be icp or file");
+
+  core::RadarOdometry odometry;
+  core::KalmanTracker kf;
+  core::ParticleFilterParams pf_params;
+  pf_params.particles = args.particles;
+  pf_params.seed = args.seed;
+  core::ParticleFilter pf(pf_params);
+  const Eigen::Matrix3d p0 = Eigen::Vector3d(1.0, 1.0, std::pow(M_PI / 180.0, 2)).asDiagonal();
+  const core::Pose2 start = inputs.gt().at(first);
+  kf.initialize(start, p0);
+  if (args.filter == "mcl") pf.initialize(start, p0);
+  const Eigen::Matrix3d sigma_m = step_covariance(args);
+
+  TrackRecord record;
+  record.config = config;
+  const auto run_start = Clock::now();
+  for (int i = first; i < end; ++i) {
+    FrameTiming timing;
+    auto t0 = Clock::now();
+    const bool needs_polar = args.odometry == "icp" || measuring;
+    const datasets::PolarScan polar =
+        needs_polar ? sequence.scan(static_cast<std::size_t>(i)) : datasets::PolarScan{};
+    timing.io_ms = ms_since(t0);
+    core::Pose2 step;
+    t0 = Clock::now();
+    if (args.odometry == "icp") {
+      const core::RadarSweepView view{&polar.intensities, &polar.azimuths_rad, polar.range_res_m,
+                                      polar.azimuth_ccw};
+      step = odometry.process(view).step;
+    } else if (i > first) {
+      step = sequence.odometry().at(i - 1);
+    }
+    timing.odometry_ms = ms_since(t0);
+    t0 = Clock::now();
+    if (i > first) {
+      if (args.filter == "mcl")
+        pf.predict(step, sigma_m);
+      else
+        kf.predict(step, sigma_m);
+    }
+    timing.filter_ms = ms_since(t0);
+    if (measuring) {
+      t0 = Clock::now();
+      const core::Pose2 prior = args.filter == "mcl" ? pf.reference_pose() : kf.mean();
+      const cv::Mat scan_image = inputs.scan(polar);
+      const cv::Mat map_image = inputs.map_crop(prior);
+      timing.inputs_ms = ms_since(t0);
+      t0 = Clock::now();
+      const core::OffsetMeasurement m = model->measure(scan_image, map_image, prior);
+      timing.measurement_ms = ms_since(t0);
+      t0 = Clock::now();
+      if (args.filter == "mcl") {
+        pf.update(m.volume);
+      } else {
+        kf.update(m.mean, m.variance);
+        record.nis.push_back(kf.last_nis());
+      }
+      timing.filter_ms += ms_since(t0);
+    }
+    record.estimates.push_back(args.filter == "mcl" ? pf.mean() : kf.mean());
+    record.covariances.push_back(args.filter == "mcl" ? pf.covariance() : kf.covariance());
+    record.gt.push_back(inputs.gt().at(i));
+    record.timings.push_back(timing);
+    if (!args.quiet && ((i - first + 1) % 10 == 0 || i + 1 == end)) {
+      const double s = ms_since(run_start) / 1000.0;
+      const double err = std::hypot(record.estimates.back().x - record.gt.back().x,
+                                    record.estimates.back().y - record.gt.back().y);
+      const double rate = (i - first + 1) / std::max(s, 1e-9);
+      std::fprintf(stderr, "\rtrack %s/%s: frame %d/%d  %.2f frames/s  error %.2f m  ETA %.0f s  ",
+                   args.filter.c_str(), measuring ? args.measurement.c_str() : "-", i - first + 1,
+                   end - first, rate, err, (end - i - 1) / std::max(rate, 1e-9));
+    }
+  }
+  if (!args.quiet) std::fprintf(stderr, "\n");
+
+  TrackMethod method;
+  method.filter = args.filter;
+  method.measurement = measuring ? args.measurement : "none";
+  method.training = measuring && args.measurement == "net" ? training_label(args) : "";
+  method.label = method_label(args.filter, args.measurement, method.training);
+  method.odometry = args.odometry;
+  method.particles = args.filter == "mcl" ? args.particles : 0;
+  method.odom_sigma_m = args.odom_sigma_m;
+  method.odom_sigma_deg = args.odom_sigma_deg;
+  method.weights = measuring && args.measurement == "net" ? args.weights : "";
+  write_track_outputs(args.out, inputs, method, record, first, end, args.diverge_frames);
+  return 0;
+}
+
+}  // namespace rall::tools

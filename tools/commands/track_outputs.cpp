@@ -1,0 +1,164 @@
+#include "commands/track_outputs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "rall/datasets/pose_file.hpp"
+#include "rall/metrics/report.hpp"
+#include "rall/metrics/stats.hpp"
+#include "rall/metrics/trajectory_io.hpp"
+#include "rall/tools/line_plot.hpp"
+#include "rall/tools/map_overlay.hpp"
+#include "rall/tools/provenance.hpp"
+
+namespace rall::tools {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kChi2ThreeDof95 = 7.815;  // 95 % bound of a chi-square with 3 dof
+
+struct ErrorsAlong {
+  std::vector<double> distance_m, trans_m, rot_deg;
+};
+
+ErrorsAlong errors_along(const TrackRecord& r) {
+  ErrorsAlong e;
+  double d = 0;
+  for (std::size_t i = 0; i < r.gt.size(); ++i) {
+    if (i > 0) d += std::hypot(r.gt[i].x - r.gt[i - 1].x, r.gt[i].y - r.gt[i - 1].y);
+    e.distance_m.push_back(d);
+    e.trans_m.push_back(std::hypot(r.estimates[i].x - r.gt[i].x, r.estimates[i].y - r.gt[i].y));
+    e.rot_deg.push_back(std::abs(core::wrap_angle(r.estimates[i].theta - r.gt[i].theta)) * 180 /
+                        M_PI);
+  }
+  return e;
+}
+
+nlohmann::json divergence(const ErrorsAlong& e, double bound_m, double frames_needed) {
+  int run = 0, longest = 0, first_frame = -1;
+  for (std::size_t i = 0; i < e.trans_m.size(); ++i) {
+    run = e.trans_m[i] > bound_m ? run + 1 : 0;
+    if (run > longest) longest = run;
+    if (first_frame < 0 && run >= frames_needed) first_frame = static_cast<int>(i) - run + 1;
+  }
+  return {{"diverged", first_frame >= 0},
+          {"bound_m", bound_m},
+          {"frames_needed", frames_needed},
+          {"longest_run_beyond_bound_frames", longest},
+          {"first_diverged_frame", first_frame >= 0 ? nlohmann::json(first_frame) : nullptr}};
+}
+
+nlohmann::json timing_summary(const std::vector<FrameTiming>& t) {
+  auto mean_of = [&](auto field) {
+    double s = 0;
+    for (const FrameTiming& f : t) s += field(f);
+    return t.empty() ? 0.0 : s / t.size();
+  };
+  const double total = mean_of([](const FrameTiming& f) { return f.pipeline_ms(); });
+  return {{"odometry", mean_of([](const FrameTiming& f) { return f.odometry_ms; })},
+          {"inputs", mean_of([](const FrameTiming& f) { return f.inputs_ms; })},
+          {"measurement", mean_of([](const FrameTiming& f) { return f.measurement_ms; })},
+          {"filter", mean_of([](const FrameTiming& f) { return f.filter_ms; })},
+          {"total", total},
+          {"io_excluded", mean_of([](const FrameTiming& f) { return f.io_ms; })},
+          {"hz", total > 0 ? 1000.0 / total : 0.0}};
+}
+
+nlohmann::json nis_summary(const std::vector<double>& nis) {
+  if (nis.empty()) return nullptr;
+  std::vector<double> sorted = nis;
+  std::sort(sorted.begin(), sorted.end());
+  double sum = 0;
+  int above = 0;
+  for (double v : nis) {
+    sum += v;
+    above += v > kChi2ThreeDof95;
+  }
+  return {{"mean", sum / nis.size()},
+          {"median", sorted[sorted.size() / 2]},
+          {"fraction_above_chi2_95", static_cast<double>(above) / nis.size()},
+          {"chi2_95_bound", kChi2ThreeDof95}};
+}
+
+void write_timings_csv(const fs::path& path, const std::vector<FrameTiming>& t, int first) {
+  std::ostringstream s;
+  s << "frame,io_ms,odometry_ms,inputs_ms,measurement_ms,filter_ms,pipeline_ms\n";
+  for (std::size_t i = 0; i < t.size(); ++i)
+    s << first + static_cast<int>(i) << "," << t[i].io_ms << "," << t[i].odometry_ms << ","
+      << t[i].inputs_ms << "," << t[i].measurement_ms << "," << t[i].filter_ms << ","
+      << t[i].pipeline_ms() << "\n";
+  metrics::write_text_atomically(path, s.str());
+}
+
+void write_pictures(const fs::path& out, const SequenceInputs& inputs, const TrackMethod& method,
+                    const TrackRecord& record, const ErrorsAlong& errors) {
+  const std::string name = inputs.sequence().description().name;
+  const cv::Mat picture = draw_tracks_on_map(
+      inputs.map(), inputs.map_info(),
+      {{"ground truth", record.gt, cv::Scalar(0, 170, 0)},
+       {method.label, record.estimates, cv::Scalar(0, 0, 230)}},
+      name + ": " + method.label + " (" + inputs.sequence().description().radar_source + " radar)");
+  const std::string tmp = (out / "track.tmp.png").string();
+  if (!cv::imwrite(tmp, picture)) throw std::runtime_error("cannot write " + tmp);
+  fs::rename(tmp, out / "track.png");
+  LineSeries trans{"translation error [m]", errors.distance_m, errors.trans_m, {200, 80, 0}};
+  LineSeries rot{"heading error [deg]", errors.distance_m, errors.rot_deg, {0, 0, 220}};
+  plot_lines(out / "error.png", {trans, rot},
+             {name + ": " + method.label + ", error along the distance travelled",
+              "distance travelled [m]", "error", false, 1000, 450});
+}
+
+}  // namespace
+
+void write_track_outputs(const fs::path& out, const SequenceInputs& inputs,
+                         const TrackMethod& method, const TrackRecord& record, int first, int end,
+                         double diverge_frames) {
+  fs::create_directories(out);
+  datasets::write_pose2_file(out / "est.txt", record.estimates);
+  metrics::write_covariances(out / "cov.txt", record.covariances);
+  write_timings_csv(out / "timings.csv", record.timings, first);
+  const ErrorsAlong errors = errors_along(record);
+
+  const datasets::SequenceDescription& d = inputs.sequence().description();
+  nlohmann::json report = metrics::evaluate_trajectory(
+      datasets::to_trajectory(record.gt), datasets::to_trajectory(record.estimates),
+      record.covariances, metrics::EvaluationOptions{});
+  const nlohmann::json div = divergence(errors, record.config.offset_range_m, diverge_frames);
+  report["sequence"] = d.name;
+  report["radar_source"] = d.radar_source;
+  report["method"] = {{"filter", method.filter},
+                      {"measurement", method.measurement},
+                      {"training", method.training.empty() ? nlohmann::json(nullptr)
+                                                           : nlohmann::json(method.training)},
+                      {"label", method.label},
+                      {"odometry", method.odometry},
+                      {"particles", method.particles},
+                      {"odom_sigma_m", method.odom_sigma_m},
+                      {"odom_sigma_deg", method.odom_sigma_deg},
+                      {"weights", method.weights}};
+  report["config"] = core::to_json(record.config);
+  report["frame_range"] = {first, end};
+  report["diverged"] = div["diverged"];
+  report["divergence"] = div;
+  report["timing_ms_per_frame"] = timing_summary(record.timings);
+  report["nis"] = nis_summary(record.nis);
+  std::vector<fs::path> inputs_hashed = {inputs.sequence().dir() / "sequence.json",
+                                         inputs.sequence().map_json()};
+  if (!method.weights.empty()) inputs_hashed.push_back(method.weights);
+  report["provenance"] = make_provenance(inputs_hashed, d.radar_source);
+  write_pictures(out, inputs, method, record, errors);
+  metrics::write_text_atomically(out / "report.json", report.dump(2) + "\n");
+  std::cout << "rall track: " << d.name << " frames " << first << ":" << end << ", " << method.label
+            << ": ATE RMSE " << report["ate"]["trans_rmse_m"].get<double>() << " m, "
+            << report["ate"]["rot_rmse_deg"].get<double>() << " deg"
+            << (div["diverged"].get<bool>() ? " (DIVERGED)" : "") << ", "
+            << report["timing_ms_per_frame"]["total"].get<double>() << " ms/frame -> "
+            << (out / "report.json").string() << " (radar_source: " << d.radar_source << ")\n";
+}
+
+}  // namespace rall::tools

@@ -1,0 +1,121 @@
+// `rall train`: stage 1 (L1 + L2) or stage 2 (L3 through the differentiable Kalman filter) on a
+// sequence folder, resumable.
+#include <fstream>
+#include <iostream>
+#include <numeric>
+
+#include "commands/localization.hpp"
+#include "commands/sequence_inputs.hpp"
+#include "commands/simulate.hpp"
+#include "rall/core/training/trainer.hpp"
+#include "rall/tools/line_plot.hpp"
+
+namespace rall::tools {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<int> frame_range(int first, int end) {
+  std::vector<int> frames(end - first);
+  std::iota(frames.begin(), frames.end(), first);
+  return frames;
+}
+
+core::training::TrainingData data_from(SequenceInputs& inputs, const TrainArgs& args) {
+  core::training::TrainingData data;
+  const int n = static_cast<int>(inputs.sequence().size());
+  const auto [first, end] = parse_frame_span(args.train_frames, n);
+  data.train_frames = frame_range(first, end);
+  if (!args.val_frames.empty()) {
+    const auto [vf, ve] = parse_frame_span(args.val_frames, n);
+    data.validation_frames = frame_range(vf, ve);
+  } else {
+    for (int i = 0; i < n; ++i)
+      if (i < first || i >= end) data.validation_frames.push_back(i);
+  }
+  for (int v : data.validation_frames)
+    if (v >= first && v < end)
+      throw std::invalid_argument("validation frame " + std::to_string(v) +
+                                  " is also a training frame (" + args.train_frames + ")");
+  data.description = inputs.sequence().description().name + " (" +
+                     inputs.sequence().description().radar_source + " radar), frames " +
+                     std::to_string(first) + ":" + std::to_string(end);
+  SequenceInputs* in = &inputs;
+  data.gt = [in](int frame) { return in->gt().at(frame); };
+  data.scan = [in](int frame) { return in->scan(frame); };
+  data.map_crop = [in](const core::Pose2& pose) { return in->map_crop(pose); };
+  if (!inputs.sequence().odometry().empty())
+    data.odometry = [in](int frame) { return in->sequence().odometry().at(frame); };
+  return data;
+}
+
+// loss_curve.png from log.jsonl: the training loss (mean over 50 steps) and the validation error.
+void plot_loss_curve(const fs::path& out) {
+  std::ifstream in(out / "log.jsonl");
+  LineSeries loss{"training loss (mean of 50 steps)", {}, {}, {200, 80, 0}};
+  LineSeries val{"validation error (mean of m, m, deg)", {}, {}, {0, 0, 220}};
+  double sum = 0;
+  int count = 0;
+  std::string line;
+  while (std::getline(in, line)) {
+    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded()) break;
+    const double step = j.at("step").get<double>();
+    if (j.contains("loss")) {
+      sum += j["loss"].get<double>();
+      if (++count == 50) {
+        loss.x.push_back(step);
+        loss.y.push_back(sum / count);
+        sum = 0;
+        count = 0;
+      }
+    }
+    if (j.contains("val_error")) {
+      val.x.push_back(step);
+      val.y.push_back(j["val_error"].get<double>());
+    }
+  }
+  if (loss.x.empty() && val.x.empty()) return;
+  plot_lines(out / "loss_curve.png", {loss, val},
+             {"rall train: " + out.filename().string(), "step", "loss / error", true, 1000, 450});
+}
+
+}  // namespace
+
+int run_train(const TrainArgs& args) {
+  const core::ModelConfig config = core::load_config(args.preset);
+  core::training::TrainingOptions o;
+  o.stage = args.stage;
+  o.steps = args.steps;
+  o.batch = args.batch;
+  o.learning_rate = args.lr;
+  o.seed = args.seed;
+  o.threads = args.threads;
+  o.validate_every = args.validate_every;
+  o.checkpoint_every = args.checkpoint_every;
+  SequenceInputs inputs(args.train, config);
+  const core::training::TrainingData data = data_from(inputs, args);
+  if (o.stage == "l3" && !data.odometry)
+    throw std::invalid_argument(args.train + ": stage l3 needs the sequence's odometry file");
+  core::training::TrainingRun run;
+  run.out_dir = args.out;
+  run.init_weights = args.init;
+  run.init_is_embedding_only = !args.init_full_model;
+  run.resume = args.resume;
+  std::cout << "rall train: stage " << o.stage << ", preset " << config.preset << ", "
+            << data.description << " (" << data.train_frames.size() << " training, "
+            << data.validation_frames.size() << " validation frames), " << o.steps
+            << " steps, batch " << o.batch << ", " << o.threads << " threads -> " << args.out
+            << "\n";
+  const auto result = core::training::train(config, o, data, run);
+  plot_loss_curve(args.out);
+  std::cout << "rall train: " << result.steps_done << " steps"
+            << (result.early_stopped ? " (stopped: validation error plateaued)" : "")
+            << ", best validation error " << result.best_validation_error << " at step "
+            << result.best_step << "; " << (fs::path(args.out) / "model.safetensors").string()
+            << "\n";
+  return 0;
+}
+
+}  // namespace rall::tools

@@ -1,0 +1,108 @@
+#include "rall/tools/line_plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+namespace rall::tools {
+
+namespace {
+
+double nice_step(double span) {
+  const double raw = span / 6.0;
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  const double r = raw / magnitude;
+  return (r < 1.5 ? 1 : r < 3.5 ? 2 : r < 7.5 ? 5 : 10) * magnitude;
+}
+
+std::string tick_text(double v) {
+  char buf[32];
+  if (std::abs(v) >= 1000 || (std::abs(v) < 0.01 && v != 0))
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+  else
+    std::snprintf(buf, sizeof buf, "%g", std::round(v * 1000) / 1000);
+  return buf;
+}
+
+struct Range {
+  double lo = std::numeric_limits<double>::max(), hi = -std::numeric_limits<double>::max();
+  void add(double v) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  bool empty() const { return lo > hi; }
+};
+
+}  // namespace
+
+void plot_lines(const std::filesystem::path& png, const std::vector<LineSeries>& series,
+                const LinePlotOptions& o) {
+  auto ty = [&](double v) { return o.log_y ? std::log10(v) : v; };
+  auto usable = [&](double x, double y) {
+    return std::isfinite(x) && std::isfinite(y) && (!o.log_y || y > 0);
+  };
+  Range rx, ry;
+  for (const LineSeries& s : series)
+    for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i)
+      if (usable(s.x[i], s.y[i])) {
+        rx.add(s.x[i]);
+        ry.add(ty(s.y[i]));
+      }
+  if (rx.empty()) throw std::invalid_argument("plot_lines: nothing to draw in " + png.string());
+  if (rx.hi - rx.lo < 1e-12) rx.hi = rx.lo + 1;
+  if (ry.hi - ry.lo < 1e-12) ry.hi = ry.lo + 1;
+  if (!o.log_y) ry.lo = std::min(ry.lo, 0.0);
+
+  const int left = 80, right = 30, top = 45, bottom = 55;
+  const int w = o.width_px, h = o.height_px;
+  cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+  auto px = [&](double x, double y) {
+    return cv::Point(
+        static_cast<int>(std::lround(left + (x - rx.lo) / (rx.hi - rx.lo) * (w - left - right))),
+        static_cast<int>(
+            std::lround(h - bottom - (y - ry.lo) / (ry.hi - ry.lo) * (h - top - bottom))));
+  };
+  const cv::Scalar grid(230, 230, 230), ink(60, 60, 60);
+  const double sx = nice_step(rx.hi - rx.lo);
+  for (double g = std::ceil(rx.lo / sx) * sx; g <= rx.hi + 1e-9; g += sx) {
+    cv::line(img, px(g, ry.lo), px(g, ry.hi), grid, 1);
+    cv::putText(img, tick_text(g), px(g, ry.lo) + cv::Point(-12, 20), cv::FONT_HERSHEY_SIMPLEX,
+                0.42, ink, 1, cv::LINE_AA);
+  }
+  const double sy = o.log_y ? 1.0 : nice_step(ry.hi - ry.lo);
+  for (double g = std::ceil(ry.lo / sy) * sy; g <= ry.hi + 1e-9; g += sy) {
+    cv::line(img, px(rx.lo, g), px(rx.hi, g), grid, 1);
+    cv::putText(img, tick_text(o.log_y ? std::pow(10.0, g) : g), px(rx.lo, g) + cv::Point(-70, 5),
+                cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
+  }
+  cv::rectangle(img, px(rx.lo, ry.hi), px(rx.hi, ry.lo), ink, 1);
+
+  int legend_y = top + 18;
+  for (const LineSeries& s : series) {
+    const cv::Scalar color(s.bgr[0], s.bgr[1], s.bgr[2]);
+    std::vector<cv::Point> points;
+    for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i)
+      if (usable(s.x[i], s.y[i])) points.push_back(px(s.x[i], ty(s.y[i])));
+    cv::polylines(img, points, false, color, 1, cv::LINE_AA);
+    cv::line(img, {w - right - 230, legend_y - 4}, {w - right - 200, legend_y - 4}, color, 3);
+    cv::putText(img, s.label, {w - right - 192, legend_y}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1,
+                cv::LINE_AA);
+    legend_y += 20;
+  }
+  cv::putText(img, o.title, {left, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1,
+              cv::LINE_AA);
+  cv::putText(img, o.x_label, {w / 2 - 60, h - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5, ink, 1,
+              cv::LINE_AA);
+  cv::putText(img, o.y_label + (o.log_y ? " (log)" : ""), {8, top - 10}, cv::FONT_HERSHEY_SIMPLEX,
+              0.5, ink, 1, cv::LINE_AA);
+
+  if (png.has_parent_path()) std::filesystem::create_directories(png.parent_path());
+  const std::string tmp = png.string() + ".tmp.png";
+  if (!cv::imwrite(tmp, img)) throw std::runtime_error("cannot write " + tmp);
+  std::filesystem::rename(tmp, png);
+}
+
+}  // namespace rall::tools
