@@ -42,6 +42,8 @@ add_library(rall_core_nn STATIC
   src/training/trainer.cpp
   src/tracking/kalman_tracker.cpp
   src/tracking/measurement_model.cpp
+  src/tracking/offset_search.cpp
+  src/tracking/pose_tracker.cpp
 )
 target_include_directories(rall_core_nn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rall_core_nn PUBLIC rall_core ${TORCH_LIBRARIES} PRIVATE rall_warnings)

@@ -68,6 +68,13 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
   track->add_option("--odom-sigma-deg", tr->odom_sigma_deg, "Sigma_m per step, heading [deg]")
       ->capture_default_str();
   track->add_flag("--quiet", tr->quiet, "No progress line");
+  track->add_flag("--no-recovery", tr->no_recovery,
+                  "Kalman filter: never re-localize with the large-offset search");
+  track->add_option("--kidnap-frame", tr->kidnap_frame,
+                    "Jump the filter's state at this frame (a kidnapping experiment)");
+  track->add_option("--kidnap", tr->kidnap, "The jump: DX DY DTHETA_DEG in the body frame")
+      ->expected(3)
+      ->capture_default_str();
   out.push_back({track, [tr] { return run_track(*tr); }});
 
   return out;

@@ -1,6 +1,7 @@
 #pragma once
 // Arguments of the localization subcommands: train, track, search.
 #include <string>
+#include <vector>
 
 namespace rall::tools {
 
@@ -30,6 +31,9 @@ struct TrackArgs {
   double odom_sigma_m = 0.2, odom_sigma_deg = 1.0;  // Σ_m per step for tracking
   double diverge_frames = 20;  // consecutive frames beyond the offset range that mean divergence
   bool quiet = false;
+  bool no_recovery = false;
+  int kidnap_frame = -1;  // at this frame the state jumps by `kidnap` (m, m, deg, body frame)
+  std::vector<double> kidnap = {15.0, 0.0, 10.0};
 };
 int run_track(const TrackArgs& args);
 

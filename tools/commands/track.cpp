@@ -10,10 +10,9 @@
 #include "commands/sequence_inputs.hpp"
 #include "commands/simulate.hpp"
 #include "commands/track_outputs.hpp"
-#include "rall/core/filter/particle_filter.hpp"
 #include "rall/core/odometry/radar_odometry.hpp"
-#include "rall/core/tracking/kalman_tracker.hpp"
 #include "rall/core/tracking/measurement_model.hpp"
+#include "rall/core/tracking/pose_tracker.hpp"
 
 namespace rall::tools {
 
@@ -82,16 +81,15 @@ int run_track(const TrackArgs& args) {
     throw std::invalid_argument("--odometry must be icp or file");
 
   core::RadarOdometry odometry;
-  core::KalmanTracker kf;
-  core::ParticleFilterParams pf_params;
-  pf_params.particles = args.particles;
-  pf_params.seed = args.seed;
-  core::ParticleFilter pf(pf_params);
-  const Eigen::Matrix3d p0 = Eigen::Vector3d(1.0, 1.0, std::pow(M_PI / 180.0, 2)).asDiagonal();
-  const core::Pose2 start = inputs.gt().at(first);
-  kf.initialize(start, p0);
-  if (args.filter == "mcl") pf.initialize(start, p0);
-  const Eigen::Matrix3d sigma_m = step_covariance(args);
+  core::PoseTrackerParams params;
+  params.filter = args.filter;
+  params.step_covariance = step_covariance(args);
+  params.particles.particles = args.particles;
+  params.particles.seed = args.seed;
+  params.recover = !args.no_recovery;
+  core::PoseTracker tracker(params, model.get(),
+                            [&inputs](const core::Pose2& p) { return inputs.map_crop(p); });
+  tracker.initialize(inputs.gt().at(first));
 
   TrackRecord record;
   record.config = config;
@@ -103,44 +101,31 @@ int run_track(const TrackArgs& args) {
     const datasets::PolarScan polar =
         needs_polar ? sequence.scan(static_cast<std::size_t>(i)) : datasets::PolarScan{};
     timing.io_ms = ms_since(t0);
-    core::Pose2 step;
+    std::optional<core::Pose2> step;
     t0 = Clock::now();
     if (args.odometry == "icp") {
       const core::RadarSweepView view{&polar.intensities, &polar.azimuths_rad, polar.range_res_m,
                                       polar.azimuth_ccw};
-      step = odometry.process(view).step;
+      const core::OdometryStep o = odometry.process(view);
+      if (i > first) step = o.step;
     } else if (i > first) {
       step = sequence.odometry().at(i - 1);
     }
     timing.odometry_ms = ms_since(t0);
-    t0 = Clock::now();
-    if (i > first) {
-      if (args.filter == "mcl")
-        pf.predict(step, sigma_m);
-      else
-        kf.predict(step, sigma_m);
+    if (args.kidnap_frame == i) {
+      const core::Pose2 jump{args.kidnap[0], args.kidnap[1], args.kidnap[2] * M_PI / 180.0};
+      tracker.kidnap(core::compose(
+          record.estimates.empty() ? inputs.gt().at(i) : record.estimates.back(), jump));
     }
-    timing.filter_ms = ms_since(t0);
-    if (measuring) {
-      t0 = Clock::now();
-      const core::Pose2 prior = args.filter == "mcl" ? pf.reference_pose() : kf.mean();
-      const cv::Mat scan_image = inputs.scan(polar);
-      const cv::Mat map_image = inputs.map_crop(prior);
-      timing.inputs_ms = ms_since(t0);
-      t0 = Clock::now();
-      const core::OffsetMeasurement m = model->measure(scan_image, map_image, prior);
-      timing.measurement_ms = ms_since(t0);
-      t0 = Clock::now();
-      if (args.filter == "mcl") {
-        pf.update(m.volume);
-      } else {
-        kf.update(m.mean, m.variance);
-        record.nis.push_back(kf.last_nis());
-      }
-      timing.filter_ms += ms_since(t0);
-    }
-    record.estimates.push_back(args.filter == "mcl" ? pf.mean() : kf.mean());
-    record.covariances.push_back(args.filter == "mcl" ? pf.covariance() : kf.covariance());
+    const core::TrackerStep r = tracker.process(step, [&] { return inputs.scan(polar); });
+    timing.inputs_ms = r.inputs_ms;
+    timing.measurement_ms = r.measurement_ms;
+    timing.filter_ms = r.filter_ms;
+    timing.search_ms = r.search_ms;
+    if (r.nis) record.nis.push_back(*r.nis);
+    if (r.recovered) record.recoveries.push_back(i);
+    record.estimates.push_back(r.estimate);
+    record.covariances.push_back(r.covariance);
     record.gt.push_back(inputs.gt().at(i));
     record.timings.push_back(timing);
     if (!args.quiet && ((i - first + 1) % 10 == 0 || i + 1 == end)) {
@@ -148,9 +133,12 @@ int run_track(const TrackArgs& args) {
       const double err = std::hypot(record.estimates.back().x - record.gt.back().x,
                                     record.estimates.back().y - record.gt.back().y);
       const double rate = (i - first + 1) / std::max(s, 1e-9);
-      std::fprintf(stderr, "\rtrack %s/%s: frame %d/%d  %.2f frames/s  error %.2f m  ETA %.0f s  ",
+      std::fprintf(stderr,
+                   "\rtrack %s/%s: frame %d/%d  %.2f frames/s  error %.2f m  recoveries %zu  "
+                   "ETA %.0f s  ",
                    args.filter.c_str(), measuring ? args.measurement.c_str() : "-", i - first + 1,
-                   end - first, rate, err, (end - i - 1) / std::max(rate, 1e-9));
+                   end - first, rate, err, record.recoveries.size(),
+                   (end - i - 1) / std::max(rate, 1e-9));
     }
   }
   if (!args.quiet) std::fprintf(stderr, "\n");
@@ -165,6 +153,7 @@ int run_track(const TrackArgs& args) {
   method.odom_sigma_m = args.odom_sigma_m;
   method.odom_sigma_deg = args.odom_sigma_deg;
   method.weights = measuring && args.measurement == "net" ? args.weights : "";
+  method.recovery = params.recover && args.filter == "kf";
   write_track_outputs(args.out, inputs, method, record, first, end, args.diverge_frames);
   return 0;
 }

@@ -64,6 +64,7 @@ nlohmann::json timing_summary(const std::vector<FrameTiming>& t) {
           {"inputs", mean_of([](const FrameTiming& f) { return f.inputs_ms; })},
           {"measurement", mean_of([](const FrameTiming& f) { return f.measurement_ms; })},
           {"filter", mean_of([](const FrameTiming& f) { return f.filter_ms; })},
+          {"search", mean_of([](const FrameTiming& f) { return f.search_ms; })},
           {"total", total},
           {"io_excluded", mean_of([](const FrameTiming& f) { return f.io_ms; })},
           {"hz", total > 0 ? 1000.0 / total : 0.0}};
@@ -87,11 +88,11 @@ nlohmann::json nis_summary(const std::vector<double>& nis) {
 
 void write_timings_csv(const fs::path& path, const std::vector<FrameTiming>& t, int first) {
   std::ostringstream s;
-  s << "frame,io_ms,odometry_ms,inputs_ms,measurement_ms,filter_ms,pipeline_ms\n";
+  s << "frame,io_ms,odometry_ms,inputs_ms,measurement_ms,filter_ms,search_ms,pipeline_ms\n";
   for (std::size_t i = 0; i < t.size(); ++i)
     s << first + static_cast<int>(i) << "," << t[i].io_ms << "," << t[i].odometry_ms << ","
       << t[i].inputs_ms << "," << t[i].measurement_ms << "," << t[i].filter_ms << ","
-      << t[i].pipeline_ms() << "\n";
+      << t[i].search_ms << "," << t[i].pipeline_ms() << "\n";
   metrics::write_text_atomically(path, s.str());
 }
 
@@ -147,6 +148,7 @@ void write_track_outputs(const fs::path& out, const SequenceInputs& inputs,
   report["divergence"] = div;
   report["timing_ms_per_frame"] = timing_summary(record.timings);
   report["nis"] = nis_summary(record.nis);
+  report["recovery"] = {{"enabled", method.recovery}, {"frames", record.recoveries}};
   std::vector<fs::path> inputs_hashed = {inputs.sequence().dir() / "sequence.json",
                                          inputs.sequence().map_json()};
   if (!method.weights.empty()) inputs_hashed.push_back(method.weights);

@@ -21,20 +21,25 @@ struct FrameTiming {
   double inputs_ms = 0;       // scan to cartesian + map crop at the model's size
   double measurement_ms = 0;  // the measurement model (networks or MAD)
   double filter_ms = 0;       // predict + update
-  double pipeline_ms() const { return odometry_ms + inputs_ms + measurement_ms + filter_ms; }
+  double search_ms = 0;       // large-offset search of a recovery (0 on most frames)
+  double pipeline_ms() const {
+    return odometry_ms + inputs_ms + measurement_ms + filter_ms + search_ms;
+  }
 };
 
 struct TrackRecord {
   core::ModelConfig config;
   std::vector<core::Pose2> estimates, gt;
   std::vector<Eigen::Matrix3d> covariances;
-  std::vector<double> nis;  // Kalman updates only
+  std::vector<double> nis;      // Kalman updates only
+  std::vector<int> recoveries;  // frames where the large-offset search restarted the filter
   std::vector<FrameTiming> timings;
 };
 
 struct TrackMethod {
   std::string filter, measurement, training, label, odometry, weights;
   int particles = 0;
+  bool recovery = false;
   double odom_sigma_m = 0, odom_sigma_deg = 0;
 };
 

@@ -19,7 +19,8 @@ torch::Tensor image_tensor(const cv::Mat& m, int size, const char* what) {
       .clone();
 }
 
-OffsetMeasurement to_measurement(const nn::OffsetDistribution& d, const ModelConfig& config,
+OffsetMeasurement to_measurement(const nn::OffsetDistribution& d,
+                                 const torch::Tensor& per_candidate_mad, const ModelConfig& config,
                                  const Pose2& at) {
   const torch::Tensor mean = d.mean[0].to(torch::kFloat64).contiguous();
   const torch::Tensor var = d.variance[0].to(torch::kFloat64).contiguous();
@@ -32,6 +33,8 @@ OffsetMeasurement to_measurement(const nn::OffsetDistribution& d, const ModelCon
   m.volume.steps = config.offset_steps;
   m.volume.range_m = config.offset_range_m;
   m.volume.range_rad = config.offset_range_deg * M_PI / 180.0;
+  const int64_t best = d.log_volume[0].flatten().argmax().item<int64_t>();
+  m.embedding_distance = per_candidate_mad[0][best].item<double>();
   return m;
 }
 
@@ -42,9 +45,11 @@ class NetworkMeasurement : public MeasurementModel {
                             const Pose2& at) override {
     torch::NoGradGuard no_grad;
     const int s = net_->config.image_px;
-    return to_measurement(
-        net_->forward(image_tensor(scan, s, "scan"), image_tensor(map_crop, s, "map crop")),
-        net_->config, at);
+    const torch::Tensor diff = net_->difference_tensor(image_tensor(scan, s, "scan"),
+                                                       image_tensor(map_crop, s, "map crop"));
+    const nn::OffsetDistribution d =
+        nn::distribution_from_differences(net_->similarity(diff), net_->grid);
+    return to_measurement(d, diff.abs().mean({2, 3}), net_->config, at);
   }
   const ModelConfig& config() const override { return net_->config; }
 
@@ -65,7 +70,7 @@ class MadMeasurement : public MeasurementModel {
                        config_.res_m_per_px, config_.sampling, true);
     const torch::Tensor mad = diff.abs().mean({2, 3});  // (1, n)
     const torch::Tensor scaled = (mad - mad.mean()) / (mad.std() + 1e-12);
-    return to_measurement(nn::distribution_from_differences(scaled, grid_), config_, at);
+    return to_measurement(nn::distribution_from_differences(scaled, grid_), mad, config_, at);
   }
   const ModelConfig& config() const override { return config_; }
 

@@ -1,0 +1,76 @@
+#pragma once
+// One frame of pose tracking: prediction with the odometry, the measurement at the predicted
+// pose, the update, and recovery. Filters: kf (the paper's Kalman filter), mcl (the particle
+// filter on the cost volume), ro (odometry alone; its covariance is the predicted one).
+//
+// Recovery (Kalman filter only): the tracker is declared lost when, for `recovery_frames`
+// consecutive updates, either the NIS exceeds its chi-square bound (the measurement disagrees
+// with the prediction beyond what both covariances allow) or the measurement is uninformative
+// (its translation standard deviation above `lost_std_fraction` of a uniform distribution's over
+// the candidate grid: the map crop no longer contains what the radar sees, which a NIS test
+// alone misses because a flat measurement has a large covariance). It then re-localizes with the
+// large-offset search around the current estimate and restarts the filter there.
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "rall/core/filter/particle_filter.hpp"
+#include "rall/core/tracking/kalman_tracker.hpp"
+#include "rall/core/tracking/measurement_model.hpp"
+#include "rall/core/tracking/offset_search.hpp"
+
+namespace rall::core {
+
+struct PoseTrackerParams {
+  std::string filter = "kf";  // kf | mcl | ro
+  Eigen::Matrix3d step_covariance = Eigen::Vector3d(0.04, 0.04, 3e-4).asDiagonal();
+  Eigen::Matrix3d initial_covariance = Eigen::Vector3d(1.0, 1.0, 3e-4).asDiagonal();
+  ParticleFilterParams particles;
+  bool recover = true;
+  int recovery_frames = 3;
+  double nis_bound = 11.345;  // chi-square, 3 degrees of freedom, 99 %
+  double lost_std_fraction = 0.8;
+  OffsetSearchParams search;
+};
+
+struct TrackerStep {
+  Pose2 estimate;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  std::optional<double> nis;  // Kalman updates
+  bool recovered = false;     // the large-offset search ran this frame and restarted the filter
+  double inputs_ms = 0, measurement_ms = 0, filter_ms = 0, search_ms = 0;
+};
+
+class PoseTracker {
+ public:
+  // model may be null for ro. Throws std::invalid_argument on an unknown filter, or a measuring
+  // filter without a model.
+  PoseTracker(const PoseTrackerParams& params, MeasurementModel* model, MapCropFn crop);
+
+  void initialize(const Pose2& pose);
+  // Moves the state to `pose` (a kidnapping, for tests and experiments), covariance kept.
+  void kidnap(const Pose2& pose);
+
+  // odometry_step: from the previous frame (none on the first); scan_image: the model's scan
+  // input, made lazily (never for ro).
+  TrackerStep process(const std::optional<Pose2>& odometry_step,
+                      const std::function<cv::Mat()>& scan_image);
+
+  const PoseTrackerParams& params() const { return params_; }
+
+ private:
+  bool lost(double nis, const OffsetMeasurement& m) const;
+
+  PoseTrackerParams params_;
+  MeasurementModel* model_;
+  MapCropFn crop_;
+  KalmanTracker kf_;
+  ParticleFilter pf_;
+  int lost_streak_ = 0;
+};
+
+}  // namespace rall::core
