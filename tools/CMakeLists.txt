@@ -25,6 +25,7 @@ add_executable(rall
   commands/train.cpp
   commands/track.cpp
   commands/track_outputs.cpp
+  commands/search.cpp
   commands/check.cpp
   commands/demo.cpp
   commands/embed.cpp

@@ -1,4 +1,4 @@
-// CLI11 wiring of the localization subcommands: train (and, as they land, track and search).
+// CLI11 wiring of the localization subcommands: train, track and search.
 #include <memory>
 
 #include "cli_registry.hpp"
@@ -76,6 +76,26 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
       ->expected(3)
       ->capture_default_str();
   out.push_back({track, [tr] { return run_track(*tr); }});
+
+  auto sa = std::make_shared<SearchArgs>();
+  auto* search = app.add_subcommand("search", "Large-offset matching by subspace division");
+  search->add_option("--sequence", sa->sequence, "Sequence folder (sequence.json)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  search->add_option("--weights", sa->weights, "Model file")->check(CLI::ExistingFile);
+  search->add_option("--preset", sa->preset, "Config (default: the model file's)");
+  search->add_option("--measurement", sa->measurement, "net | mad")
+      ->check(CLI::IsMember({"net", "mad"}))
+      ->capture_default_str();
+  search->add_option("--samples", sa->samples, "Sampled frames")->capture_default_str();
+  search->add_option("--frames", sa->frames, "A:B to sample from (default: all)");
+  search->add_option("--range-m", sa->range_m, "Offsets within ±range [m]")->capture_default_str();
+  search->add_option("--range-deg", sa->range_deg, "Offsets within ±range [deg]")
+      ->capture_default_str();
+  search->add_option("--seed", sa->seed, "Seed of the samples")->capture_default_str();
+  search->add_option("--threads", sa->threads, "Torch threads")->capture_default_str();
+  search->add_option("--out", sa->out, "report.json")->required();
+  out.push_back({search, [sa] { return run_search(*sa); }});
 
   return out;
 }

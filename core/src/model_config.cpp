@@ -62,6 +62,8 @@ void validate(const ModelConfig& c) {
   } else if (c.image_px < 32 || (c.image_px & (c.image_px - 1)) != 0) {
     fail("image_px", "the whole-image network needs a power of two >= 32");
   }
+  if (c.patch_norm != "frozen" && c.patch_norm != "sample" && c.patch_norm != "batch")
+    fail("patch_norm", "must be \"frozen\", \"sample\" or \"batch\", got \"" + c.patch_norm + "\"");
   if (c.l1_weight < 0) fail("l1_weight", "must be >= 0");
   if (c.l2_trans_weight < 0) fail("l2_trans_weight", "must be >= 0");
   if (c.l2_rot_weight_per_deg2 < 0) fail("l2_rot_weight_per_deg2", "must be >= 0");
@@ -84,6 +86,7 @@ nlohmann::json to_json(const ModelConfig& c) {
           {"sampling", c.sampling == Sampling::kNearest ? "nearest" : "bilinear"},
           {"use_mask_net", c.use_mask_net},
           {"use_patch_net", c.use_patch_net},
+          {"patch_norm", c.patch_norm},
           {"l1_weight", c.l1_weight},
           {"l2_trans_weight", c.l2_trans_weight},
           {"l2_rot_weight_per_deg2", c.l2_rot_weight_per_deg2},
@@ -142,6 +145,7 @@ ModelConfig config_from_json(const nlohmann::json& j, const std::string& source)
   }
   maybe("use_mask_net", c.use_mask_net);
   maybe("use_patch_net", c.use_patch_net);
+  maybe("patch_norm", c.patch_norm);
   maybe("l1_weight", c.l1_weight);
   maybe("l2_trans_weight", c.l2_trans_weight);
   maybe("l2_rot_weight_per_deg2", c.l2_rot_weight_per_deg2);

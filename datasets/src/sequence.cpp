@@ -40,7 +40,8 @@ fs::path resolve(const fs::path& dir, const std::string& file) {
   return p.is_absolute() ? p : dir / p;
 }
 
-std::vector<std::pair<int64_t, fs::path>> list_numbered_pngs(const fs::path& folder) {
+std::vector<std::pair<int64_t, fs::path>> list_numbered_pngs(const fs::path& folder,
+                                                             bool allow_empty = false) {
   if (!fs::is_directory(folder))
     metrics::throw_input_error(folder.string(), 0, "missing radar folder");
   std::vector<std::pair<int64_t, fs::path>> files;
@@ -53,7 +54,7 @@ std::vector<std::pair<int64_t, fs::path>> list_numbered_pngs(const fs::path& fol
       metrics::throw_input_error(entry.path().string(), 0, "a radar file name must be a timestamp");
     files.emplace_back(stamp, entry.path());
   }
-  if (files.empty())
+  if (files.empty() && !allow_empty)
     metrics::throw_input_error(folder.string(), 0, "no radar scans (.png) in the folder");
   std::sort(files.begin(), files.end());
   return files;
@@ -104,7 +105,14 @@ Sequence Sequence::open(const fs::path& dir) {
     for (const auto& st : read_robotcar_timestamps(root / "radar.timestamps"))
       radar.emplace_back(st.stamp_us, root / "radar" / (std::to_string(st.stamp_us) + ".png"));
   } else if (d.layout == "mulran") {
-    radar = list_numbered_pngs(root / "sensor_data/radar/polar");
+    radar = list_numbered_pngs(root / "sensor_data/radar/polar", d.radar_source == "simulated");
+    // A simulated MulRan sequence written with --describe-only (or partly rendered) has its
+    // radar stamps in global_pose.csv, one row per frame; missing files render on demand.
+    if (d.radar_source == "simulated" && radar.size() < first + n) {
+      radar.clear();
+      for (const int64_t stamp : read_mulran_global_pose(gt_path, std::nullopt).stamps_ns)
+        radar.emplace_back(stamp, root / "sensor_data/radar/polar" / (std::to_string(stamp) + ".png"));
+    }
   }
 
   std::vector<core::Pose2> gt;

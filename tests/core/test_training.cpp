@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgproc.hpp>
@@ -188,3 +189,4 @@ TEST(MadMeasurement, PeaksAtTheOffsetThatUndoesThePerturbation) {
   EXPECT_EQ(best % n, 3);        // dtheta = +2 deg
   EXPECT_EQ(r.volume.probability.size(), static_cast<std::size_t>(n * n * n));
 }
+

@@ -86,6 +86,16 @@ TEST_P(SimulatedSequence, WrittenInTheRealLayoutAndReadBack) {
   datasets::write_simulated_sequence(part, root / "part");
   const datasets::Sequence p = datasets::Sequence::open(root / "part");
   EXPECT_EQ(cv::norm(p.scan(0).intensities, s.scan(1).intensities, cv::NORM_INF), 0.0);
+
+  // --describe-only: no frame written, yet every frame opens and renders the same bytes.
+  auto described = r;
+  described.render_frames = false;
+  EXPECT_EQ(datasets::write_simulated_sequence(described, root / "described").rendered, 0);
+  const datasets::Sequence d = datasets::Sequence::open(root / "described");
+  ASSERT_EQ(d.size(), 4u);
+  EXPECT_FALSE(fs::exists(d.frame(2).radar_file));
+  EXPECT_NEAR(d.frame(2).gt.x, s.frame(2).gt.x, 1e-9);
+  EXPECT_EQ(cv::norm(d.scan(2).intensities, s.scan(2).intensities, cv::NORM_INF), 0.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Layouts, SimulatedSequence, ::testing::Values("robotcar", "mulran"));

@@ -38,3 +38,17 @@ struct TrackArgs {
 int run_track(const TrackArgs& args);
 
 }  // namespace rall::tools
+
+namespace rall::tools {
+
+struct SearchArgs {
+  std::string sequence, weights, preset, measurement = "net", frames, out;
+  int samples = 50, threads = 2;
+  double range_m = 18.0, range_deg = 18.0;
+  unsigned long long seed = 1;
+};
+// Large-offset matching: `samples` frames with offsets drawn uniformly over ±range, each found
+// by the subspace-division search; report.json with the mean absolute error per axis.
+int run_search(const SearchArgs& args);
+
+}  // namespace rall::tools

@@ -57,7 +57,7 @@ torch::Tensor PatchNetImpl::forward(const torch::Tensor& difference) {
   }
   std::vector<torch::Tensor> scores;
   scores.reserve(static_cast<std::size_t>(difference.size(0)));
-  if (is_training()) {
+  if (is_training() && per_sample_statistics) {
     for (int64_t b = 0; b < difference.size(0); ++b) {
       const torch::Tensor patches =
           patches_of(difference[b]).contiguous(torch::MemoryFormat::ChannelsLast);

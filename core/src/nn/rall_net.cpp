@@ -43,6 +43,17 @@ torch::Tensor RallNetImpl::similarity(const torch::Tensor& d) {
   return config.use_patch_net ? patch_net(d) : whole_image_net(d);
 }
 
+void RallNetImpl::set_training(bool on) {
+  train(on);
+  if (!on) return;
+  torch::nn::Module& similarity_net =
+      config.use_patch_net ? static_cast<torch::nn::Module&>(*patch_net) : *whole_image_net;
+  if (config.patch_norm == "frozen")
+    for (const auto& m : similarity_net.modules(/*include_self=*/false))
+      if (m->as<torch::nn::BatchNorm2d>()) m->eval();
+  if (config.use_patch_net) patch_net->per_sample_statistics = config.patch_norm == "sample";
+}
+
 OffsetDistribution RallNetImpl::forward(const torch::Tensor& scan, const torch::Tensor& map) {
   return distribution_from_differences(similarity(difference_tensor(scan, map)), grid);
 }

@@ -170,11 +170,32 @@ ValidationError validate(nn::RallNet& net, const std::vector<OffsetBatch>& chunk
     e.theta_deg += sums[2].item<double>() * kRadToDeg;
     n += err.size(0);
   }
-  net->train();
+  net->set_training(true);
   e.x_m /= n;
   e.y_m /= n;
   e.theta_deg /= n;
   return e;
+}
+
+// "frozen" batch norm: before the first step, the similarity network's running statistics are
+// set once from a few training samples (statistics over all their patches together, a
+// cumulative average), then kept. Without this they are 0 and 1 and, with the default
+// initialisation shrinking activations layer by layer, the scores differ by about 1 % between
+// candidates: a flat softmin whose gradients take thousands of steps to sharpen.
+void calibrate_batch_norm(nn::RallNet& net, const std::vector<OffsetBatch>& batches) {
+  torch::NoGradGuard no_grad;
+  net->train(true);
+  if (net->config.use_patch_net) net->patch_net->per_sample_statistics = false;
+  std::vector<torch::nn::BatchNorm2dImpl*> norms;
+  for (const auto& m : net->modules(/*include_self=*/false))
+    if (auto* bn = m->as<torch::nn::BatchNorm2d>()) norms.push_back(bn);
+  for (auto* bn : norms) {
+    bn->reset_running_stats();
+    bn->options.momentum(c10::nullopt);
+  }
+  for (const OffsetBatch& b : batches) net->forward(b.scan, b.map);
+  for (auto* bn : norms) bn->options.momentum(0.1);
+  net->set_training(true);
 }
 
 double learning_rate_at(const TrainingOptions& o, int64_t step) {
@@ -247,7 +268,7 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
     else
       net = nn::load_model(run.init_weights, config);
   }
-  net->train();
+  net->set_training(true);
   torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
 
   CheckpointState state;
@@ -301,6 +322,17 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
   std::ofstream log(log_path, std::ios::app);
   TrainingResult result;
   const int64_t first_step = state.step;
+  if (first_step == 0 && config.patch_norm == "frozen") {
+    std::vector<OffsetBatch> calibration;
+    for (int b = 0; b < 4; ++b) {
+      std::vector<OffsetSample> samples;
+      for (int i = 0; i < 4; ++i)
+        samples.push_back(
+            training_sample(o.seed, (int64_t{1} << 40) + b, i, data.train_frames, config));
+      calibration.push_back(make_offset_batch(samples, data));
+    }
+    calibrate_batch_norm(net, calibration);
+  }
   if (first_step == 0) {
     const ValidationError e = validate(net, validation);
     state.validation_history.push_back({{"step", 0}, {"error", e.combined()}});

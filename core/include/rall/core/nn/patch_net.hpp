@@ -17,6 +17,9 @@ struct PatchNetImpl : torch::nn::Module {
   torch::Tensor patches_of(const torch::Tensor& sample_difference) const;  // (k^2, n, 32, 32)
 
   int64_t candidates, patch_grid;
+  // Training with batch-norm statistics: per sample (each sample's patches a batch of their
+  // own) or over every patch of the batch.
+  bool per_sample_statistics = true;
   torch::nn::Sequential net{nullptr};
 };
 TORCH_MODULE(PatchNet);
