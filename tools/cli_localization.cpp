@@ -34,6 +34,10 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
   train->add_option("--seed", ta->seed, "Seed of the samples")->capture_default_str();
   train->add_option("--validate-every", ta->validate_every, "Steps")->capture_default_str();
   train->add_option("--checkpoint-every", ta->checkpoint_every, "Steps")->capture_default_str();
+  train
+      ->add_option("--validation-samples", ta->validation_samples,
+                   "Size of the fixed validation set")
+      ->capture_default_str();
   train->add_flag("--resume", ta->resume, "Continue from OUT's checkpoint");
   out.push_back({train, [ta] { return run_train(*ta); }});
 

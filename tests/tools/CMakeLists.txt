@@ -25,3 +25,9 @@ add_test(NAME odometry_cli_real_sample
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/odometry_cli.sh $<TARGET_FILE:rall>
                  ${RALL_SHARED_DATA_DIR} ${CMAKE_BINARY_DIR}/odometry_cli)
 set_tests_properties(odometry_cli_real_sample PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# rall train / track / search / table tracking on a small generated world.
+add_test(NAME localization_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/localization_cli.sh $<TARGET_FILE:rall>
+                 ${CMAKE_BINARY_DIR}/localization_cli)
+set_tests_properties(localization_cli PROPERTIES TIMEOUT 900)

@@ -14,6 +14,7 @@ struct TrainArgs {
   double lr = 1e-4;
   unsigned long long seed = 1;
   long long validate_every = 500, checkpoint_every = 100;
+  int validation_samples = 48;
   bool resume = false;
 };
 int run_train(const TrainArgs& args);

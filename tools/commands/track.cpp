@@ -27,7 +27,7 @@ double ms_since(Clock::time_point t0) {
 }
 
 core::ModelConfig tracking_config(const TrackArgs& args) {
-  if (args.measurement == "net") {
+  if (args.measurement == "net" && args.filter != "ro") {
     if (args.weights.empty()) throw std::invalid_argument("--measurement net needs --weights");
     return args.preset.empty() ? core::model_file_config(args.weights)
                                : core::load_config(args.preset);

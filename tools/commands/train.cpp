@@ -94,6 +94,7 @@ int run_train(const TrainArgs& args) {
   o.threads = args.threads;
   o.validate_every = args.validate_every;
   o.checkpoint_every = args.checkpoint_every;
+  o.validation_samples = args.validation_samples;
   SequenceInputs inputs(args.train, config);
   const core::training::TrainingData data = data_from(inputs, args);
   if (o.stage == "l3" && !data.odometry)

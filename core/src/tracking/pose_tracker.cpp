@@ -83,7 +83,9 @@ TrackerStep PoseTracker::process(const std::optional<Pose2>& odometry_step,
       lost_streak_ = lost(*out.nis, m) ? lost_streak_ + 1 : 0;
     }
     out.filter_ms += ms_since(t0);
-    if (!mcl && params_.recover && lost_streak_ >= params_.recovery_frames) {
+    ++frames_since_recovery_;
+    if (!mcl && params_.recover && lost_streak_ >= params_.recovery_frames &&
+        frames_since_recovery_ > params_.recovery_cooldown_frames) {
       t0 = Clock::now();
       const OffsetSearchResult found =
           search_offset(*model_, scan, crop_, kf_.mean(), params_.search);
@@ -91,6 +93,7 @@ TrackerStep PoseTracker::process(const std::optional<Pose2>& odometry_step,
       restart += params_.step_covariance;
       kf_.initialize(found.pose, restart);
       lost_streak_ = 0;
+      frames_since_recovery_ = 0;
       out.recovered = true;
       out.search_ms = ms_since(t0);
     }

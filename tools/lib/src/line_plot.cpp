@@ -20,7 +20,7 @@ double nice_step(double span) {
 
 std::string tick_text(double v) {
   char buf[32];
-  if (std::abs(v) >= 1000 || (std::abs(v) < 0.01 && v != 0))
+  if (std::abs(v) >= 1e6 || (std::abs(v) < 0.01 && v != 0))
     std::snprintf(buf, sizeof buf, "%.3g", v);
   else
     std::snprintf(buf, sizeof buf, "%g", std::round(v * 1000) / 1000);

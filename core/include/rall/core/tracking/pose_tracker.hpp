@@ -32,6 +32,9 @@ struct PoseTrackerParams {
   ParticleFilterParams particles;
   bool recover = true;
   int recovery_frames = 3;
+  // Frames after a recovery before the next may start: a weak model that is often
+  // uninformative would otherwise spend most frames searching.
+  int recovery_cooldown_frames = 20;
   double nis_bound = 11.345;  // chi-square, 3 degrees of freedom, 99 %
   double lost_std_fraction = 0.8;
   OffsetSearchParams search;
@@ -71,6 +74,7 @@ class PoseTracker {
   KalmanTracker kf_;
   ParticleFilter pf_;
   int lost_streak_ = 0;
+  int frames_since_recovery_ = 1 << 30;
 };
 
 }  // namespace rall::core
