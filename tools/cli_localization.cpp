@@ -74,6 +74,11 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
   track->add_flag("--quiet", tr->quiet, "No progress line");
   track->add_flag("--no-recovery", tr->no_recovery,
                   "Kalman filter: never re-localize with the large-offset search");
+  track
+      ->add_option("--lost-std-fraction", tr->lost_std_fraction,
+                   "Also declare the filter lost when the measurement's translation std exceeds "
+                   "this fraction of a uniform volume's (1: only NIS)")
+      ->capture_default_str();
   track->add_option("--kidnap-frame", tr->kidnap_frame,
                     "Jump the filter's state at this frame (a kidnapping experiment)");
   track->add_option("--kidnap", tr->kidnap, "The jump: DX DY DTHETA_DEG in the body frame")

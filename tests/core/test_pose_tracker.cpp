@@ -84,6 +84,7 @@ TEST(PoseTracker, RecoversFromAKidnapping) {
   const auto mad = make_mad_measurement(c, 1);
   PoseTrackerParams params;
   params.filter = "kf";
+  params.lost_std_fraction = 0.8;  // the kidnapped MAD volume goes flat; NIS alone misses it
   PoseTracker tracker(params, mad.get(),
                       [&](const Pose2& p) { return model_map_crop(m.image, m.info, p, c); });
   tracker.initialize(route(0));

@@ -33,6 +33,7 @@ struct TrackArgs {
   double diverge_frames = 20;  // consecutive frames beyond the offset range that mean divergence
   bool quiet = false;
   bool no_recovery = false;
+  double lost_std_fraction = 1.0;  // see core/tracking/pose_tracker.hpp
   int kidnap_frame = -1;  // at this frame the state jumps by `kidnap` (m, m, deg, body frame)
   std::vector<double> kidnap = {15.0, 0.0, 10.0};
 };

@@ -87,6 +87,7 @@ int run_track(const TrackArgs& args) {
   params.particles.particles = args.particles;
   params.particles.seed = args.seed;
   params.recover = !args.no_recovery;
+  params.lost_std_fraction = args.lost_std_fraction;
   core::PoseTracker tracker(params, model.get(),
                             [&inputs](const core::Pose2& p) { return inputs.map_crop(p); });
   tracker.initialize(inputs.gt().at(first));

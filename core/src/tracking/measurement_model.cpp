@@ -34,7 +34,8 @@ OffsetMeasurement to_measurement(const nn::OffsetDistribution& d,
   m.volume.range_m = config.offset_range_m;
   m.volume.range_rad = config.offset_range_deg * M_PI / 180.0;
   const int64_t best = d.log_volume[0].flatten().argmax().item<int64_t>();
-  m.embedding_distance = per_candidate_mad[0][best].item<double>();
+  m.embedding_distance =
+      (per_candidate_mad[0][best] / (per_candidate_mad[0].mean() + 1e-12)).item<double>();
   return m;
 }
 

@@ -54,7 +54,13 @@ void plot_lines(const std::filesystem::path& png, const std::vector<LineSeries>&
   if (rx.empty()) throw std::invalid_argument("plot_lines: nothing to draw in " + png.string());
   if (rx.hi - rx.lo < 1e-12) rx.hi = rx.lo + 1;
   if (ry.hi - ry.lo < 1e-12) ry.hi = ry.lo + 1;
-  if (!o.log_y) ry.lo = std::min(ry.lo, 0.0);
+  if (!o.log_y) {
+    ry.lo = std::min(ry.lo, 0.0);
+  } else {  // a margin, so a flat series is not drawn on the frame
+    const double pad = 0.08 * (ry.hi - ry.lo);
+    ry.lo -= pad;
+    ry.hi += pad;
+  }
 
   const int left = 80, right = 30, top = 45, bottom = 55;
   const int w = o.width_px, h = o.height_px;
@@ -72,14 +78,29 @@ void plot_lines(const std::filesystem::path& png, const std::vector<LineSeries>&
     cv::putText(img, tick_text(g), px(g, ry.lo) + cv::Point(-12, 20), cv::FONT_HERSHEY_SIMPLEX,
                 0.42, ink, 1, cv::LINE_AA);
   }
-  const double sy = o.log_y ? 1.0 : nice_step(ry.hi - ry.lo);
-  for (double g = std::ceil(ry.lo / sy) * sy; g <= ry.hi + 1e-9; g += sy) {
+  std::vector<double> y_ticks;  // in plotted units
+  if (o.log_y) {
+    for (int e = static_cast<int>(std::floor(ry.lo)); e <= static_cast<int>(std::ceil(ry.hi)); ++e)
+      for (double m : {1.0, 2.0, 5.0}) {
+        const double g = e + std::log10(m);
+        if (g >= ry.lo && g <= ry.hi) y_ticks.push_back(g);
+      }
+  } else {
+    const double sy = nice_step(ry.hi - ry.lo);
+    for (double g = std::ceil(ry.lo / sy) * sy; g <= ry.hi + 1e-9; g += sy) y_ticks.push_back(g);
+  }
+  for (double g : y_ticks) {
     cv::line(img, px(rx.lo, g), px(rx.hi, g), grid, 1);
     cv::putText(img, tick_text(o.log_y ? std::pow(10.0, g) : g), px(rx.lo, g) + cv::Point(-70, 5),
                 cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
   }
   cv::rectangle(img, px(rx.lo, ry.hi), px(rx.hi, ry.lo), ink, 1);
 
+  int legend_width = 0;
+  for (const LineSeries& s : series)
+    legend_width = std::max(
+        legend_width, cv::getTextSize(s.label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, nullptr).width);
+  const int legend_x = w - right - legend_width - 50;
   int legend_y = top + 18;
   for (const LineSeries& s : series) {
     const cv::Scalar color(s.bgr[0], s.bgr[1], s.bgr[2]);
@@ -87,16 +108,16 @@ void plot_lines(const std::filesystem::path& png, const std::vector<LineSeries>&
     for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i)
       if (usable(s.x[i], s.y[i])) points.push_back(px(s.x[i], ty(s.y[i])));
     cv::polylines(img, points, false, color, 1, cv::LINE_AA);
-    cv::line(img, {w - right - 230, legend_y - 4}, {w - right - 200, legend_y - 4}, color, 3);
-    cv::putText(img, s.label, {w - right - 192, legend_y}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1,
+    cv::line(img, {legend_x, legend_y - 4}, {legend_x + 30, legend_y - 4}, color, 3);
+    cv::putText(img, s.label, {legend_x + 38, legend_y}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1,
                 cv::LINE_AA);
     legend_y += 20;
   }
-  cv::putText(img, o.title, {left, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1,
+  cv::putText(img, o.title, {left, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1,
               cv::LINE_AA);
   cv::putText(img, o.x_label, {w / 2 - 60, h - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5, ink, 1,
               cv::LINE_AA);
-  cv::putText(img, o.y_label + (o.log_y ? " (log)" : ""), {8, top - 10}, cv::FONT_HERSHEY_SIMPLEX,
+  cv::putText(img, o.y_label + (o.log_y ? " (log)" : ""), {8, top - 6}, cv::FONT_HERSHEY_SIMPLEX,
               0.5, ink, 1, cv::LINE_AA);
 
   if (png.has_parent_path()) std::filesystem::create_directories(png.parent_path());

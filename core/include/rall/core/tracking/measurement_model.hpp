@@ -23,9 +23,11 @@ struct OffsetMeasurement {
   Pose2 mean;                // the expected offset d (x̄ ⊞ d is the measured pose)
   Eigen::Vector3d variance;  // of dx [m²], dy [m²], dθ [rad²], from the marginals
   OffsetVolume volume;       // V over the candidate grid, at the prior pose
-  // Mean absolute difference of the two embeddings at the most probable candidate: how well
-  // this crop matches at all, comparable across crops (the softmin is blind to a constant, so
-  // the difference vector is not). The large-offset search picks its sub-volume by it.
+  // Mean absolute difference of the two embeddings at the most probable candidate, relative to
+  // its mean over all candidates: how much better the best candidate matches than the rest,
+  // comparable across crops (the softmin is blind to a constant, so the difference vector is
+  // not, and a raw distance is smallest where the map is empty). The large-offset search picks
+  // its sub-volume by it.
   double embedding_distance = 0.0;
 };
 

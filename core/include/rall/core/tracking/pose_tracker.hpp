@@ -4,12 +4,13 @@
 // filter on the cost volume), ro (odometry alone; its covariance is the predicted one).
 //
 // Recovery (Kalman filter only): the tracker is declared lost when, for `recovery_frames`
-// consecutive updates, either the NIS exceeds its chi-square bound (the measurement disagrees
-// with the prediction beyond what both covariances allow) or the measurement is uninformative
-// (its translation standard deviation above `lost_std_fraction` of a uniform distribution's over
-// the candidate grid: the map crop no longer contains what the radar sees, which a NIS test
-// alone misses because a flat measurement has a large covariance). It then re-localizes with the
-// large-offset search around the current estimate and restarts the filter there.
+// consecutive updates, the NIS exceeds its chi-square bound (the measurement disagrees
+// with the prediction beyond what both covariances allow) or, when enabled, the measurement is
+// uninformative (its translation standard deviation above `lost_std_fraction` of a uniform
+// distribution's over the candidate grid: the map crop no longer contains what the radar sees,
+// which a NIS test alone misses because a flat measurement has a large covariance). It then
+// re-localizes with the large-offset search around the current estimate and restarts the filter
+// there.
 #include <functional>
 #include <memory>
 #include <optional>
@@ -36,7 +37,9 @@ struct PoseTrackerParams {
   // uninformative would otherwise spend most frames searching.
   int recovery_cooldown_frames = 20;
   double nis_bound = 11.345;  // chi-square, 3 degrees of freedom, 99 %
-  double lost_std_fraction = 0.8;
+  // 1 disables the uninformative-measurement test. A model whose volumes are always broad (the
+  // MAD baseline's softmin) would trip it on every frame; enable it for sharp learned models.
+  double lost_std_fraction = 1.0;
   OffsetSearchParams search;
 };
 
