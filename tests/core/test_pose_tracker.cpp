@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
+#include "block_map.hpp"
 #include "rall/core/model_inputs.hpp"
 #include "rall/core/tracking/offset_search.hpp"
 #include "rall/core/tracking/pose_tracker.hpp"
@@ -16,22 +17,9 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-// 600 m square at 0.5 m/px: random blocks, so every place looks different.
-struct BlockMap {
-  cv::Mat image;
-  MapInfo info;
-  BlockMap() {
-    image = cv::Mat::zeros(1200, 1200, CV_8UC1);
-    cv::RNG rng(21);
-    for (int k = 0; k < 1800; ++k) {
-      const cv::Point a(rng.uniform(0, 1200), rng.uniform(0, 1200));
-      cv::rectangle(image, a, a + cv::Point(rng.uniform(2, 14), rng.uniform(2, 24)),
-                    cv::Scalar(255), cv::FILLED);
-    }
-    info.res_m = 0.5;
-    info.convention_abcd = {-300, 300, -300, 300};
-    info.width_px = info.height_px = 1200;
-  }
+// 600 m square: random blocks, so every place looks different.
+struct BlockMap : rall::test::BlockMap {
+  BlockMap() : rall::test::BlockMap(1200, 1800, 14, 24, 21) {}
 };
 
 ModelConfig tracking_config() {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <opencv2/imgproc.hpp>
 
+#include "block_map.hpp"
 #include "rall/core/model_inputs.hpp"
 #include "rall/core/tracking/kalman_tracker.hpp"
 #include "rall/core/tracking/measurement_model.hpp"
@@ -18,22 +19,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A 400 m square map at 0.5 m/px with random blocks and lines (asymmetric structure).
-struct SyntheticMap {
-  cv::Mat image;
-  MapInfo info;
-  SyntheticMap() {
-    image = cv::Mat::zeros(800, 800, CV_8UC1);
-    cv::RNG rng(11);
-    for (int k = 0; k < 500; ++k) {
-      const cv::Point a(rng.uniform(0, 800), rng.uniform(0, 800));
-      cv::rectangle(image, a, a + cv::Point(rng.uniform(2, 12), rng.uniform(2, 30)),
-                    cv::Scalar(255), cv::FILLED);
-    }
-    info.res_m = 0.5;
-    info.convention_abcd = {-200, 200, -200, 200};
-    info.width_px = info.height_px = 800;
-  }
+// A 400 m square map with random blocks and bars (asymmetric structure).
+struct SyntheticMap : rall::test::BlockMap {
+  SyntheticMap() : BlockMap(800, 500, 12, 30, 11) {}
 };
 
 ModelConfig small_config() {
@@ -189,4 +177,3 @@ TEST(MadMeasurement, PeaksAtTheOffsetThatUndoesThePerturbation) {
   EXPECT_EQ(best % n, 3);        // dtheta = +2 deg
   EXPECT_EQ(r.volume.probability.size(), static_cast<std::size_t>(n * n * n));
 }
-
