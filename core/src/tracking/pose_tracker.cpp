@@ -50,7 +50,9 @@ bool PoseTracker::lost(double nis, const OffsetMeasurement& m) const {
   const ModelConfig& c = model_->config();
   const double uniform_std = std::sqrt(uniform_grid_variance(c.offset_range_m, c.offset_steps));
   const double measured_std = std::sqrt(0.5 * (m.variance.x() + m.variance.y()));
-  return nis > params_.nis_bound || measured_std > params_.lost_std_fraction * uniform_std;
+  const bool uninformative =
+      params_.lost_std_fraction < 1.0 && measured_std > params_.lost_std_fraction * uniform_std;
+  return nis > params_.nis_bound || uninformative;
 }
 
 TrackerStep PoseTracker::process(const std::optional<Pose2>& odometry_step,

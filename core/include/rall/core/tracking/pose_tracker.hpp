@@ -37,7 +37,8 @@ struct PoseTrackerParams {
   // uninformative would otherwise spend most frames searching.
   int recovery_cooldown_frames = 20;
   double nis_bound = 11.345;  // chi-square, 3 degrees of freedom, 99 %
-  // 1 disables the uninformative-measurement test. A model whose volumes are always broad (the
+  // 1 or more disables the uninformative-measurement test (a bimodal volume's std can exceed a
+  // uniform one's, so the comparison alone would not). A model whose volumes are always broad (the
   // MAD baseline's softmin) would trip it on every frame; enable it for sharp learned models.
   double lost_std_fraction = 1.0;
   OffsetSearchParams search;
