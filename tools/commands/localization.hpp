@@ -19,10 +19,6 @@ struct TrainArgs {
 };
 int run_train(const TrainArgs& args);
 
-}  // namespace rall::tools
-
-namespace rall::tools {
-
 struct TrackArgs {
   std::string sequence, weights, preset, filter = "kf", measurement = "net", frames, out;
   std::string odometry = "icp";  // icp (our radar odometry on the frames) | file (the sequence's)
@@ -38,10 +34,6 @@ struct TrackArgs {
   std::vector<double> kidnap = {15.0, 0.0, 10.0};
 };
 int run_track(const TrackArgs& args);
-
-}  // namespace rall::tools
-
-namespace rall::tools {
 
 struct SearchArgs {
   std::string sequence, weights, preset, measurement = "net", frames, out;

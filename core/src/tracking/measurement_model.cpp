@@ -33,24 +33,27 @@ OffsetMeasurement to_measurement(const nn::OffsetDistribution& d,
   m.volume.steps = config.offset_steps;
   m.volume.range_m = config.offset_range_m;
   m.volume.range_rad = config.offset_range_deg * M_PI / 180.0;
-  const int64_t best = d.log_volume[0].flatten().argmax().item<int64_t>();
-  m.embedding_distance =
-      (per_candidate_mad[0][best] / (per_candidate_mad[0].mean() + 1e-12)).item<double>();
+  if (per_candidate_mad.defined()) {
+    const int64_t best = d.log_volume[0].flatten().argmax().item<int64_t>();
+    m.embedding_distance =
+        (per_candidate_mad[0][best] / (per_candidate_mad[0].mean() + 1e-12)).item<double>();
+  }
   return m;
 }
 
 class NetworkMeasurement : public MeasurementModel {
  public:
   explicit NetworkMeasurement(nn::RallNet net) : net_(std::move(net)) { net_->eval(); }
-  OffsetMeasurement measure(const cv::Mat& scan, const cv::Mat& map_crop,
-                            const Pose2& at) override {
+  OffsetMeasurement measure(const cv::Mat& scan, const cv::Mat& map_crop, const Pose2& at,
+                            bool with_embedding_distance) override {
     torch::NoGradGuard no_grad;
     const int s = net_->config.image_px;
     const torch::Tensor diff = net_->difference_tensor(image_tensor(scan, s, "scan"),
                                                        image_tensor(map_crop, s, "map crop"));
     const nn::OffsetDistribution d =
         nn::distribution_from_differences(net_->similarity(diff), net_->grid);
-    return to_measurement(d, diff.abs().mean({2, 3}), net_->config, at);
+    return to_measurement(d, with_embedding_distance ? diff.abs().mean({2, 3}) : torch::Tensor(),
+                          net_->config, at);
   }
   const ModelConfig& config() const override { return net_->config; }
 
@@ -62,8 +65,8 @@ class MadMeasurement : public MeasurementModel {
  public:
   explicit MadMeasurement(const ModelConfig& config)
       : config_(config), grid_(nn::offset_grid_of(config)) {}
-  OffsetMeasurement measure(const cv::Mat& scan, const cv::Mat& map_crop,
-                            const Pose2& at) override {
+  OffsetMeasurement measure(const cv::Mat& scan, const cv::Mat& map_crop, const Pose2& at,
+                            bool /*with_embedding_distance: free here*/) override {
     torch::NoGradGuard no_grad;
     const int s = config_.image_px;
     const torch::Tensor diff =

@@ -41,7 +41,7 @@ OffsetSearchResult search_offset(MeasurementModel& model, const cv::Mat& scan,
   const auto centres = subvolume_centres(model.config(), params);
   for (const Pose2& c : centres) {
     const Pose2 at = boxplus(prior, c);
-    const OffsetMeasurement m = model.measure(scan, crop(at), at);
+    const OffsetMeasurement m = model.measure(scan, crop(at), at, true);
     if (m.embedding_distance < best.embedding_distance) {
       best.embedding_distance = m.embedding_distance;
       best.pose = boxplus(at, m.mean);

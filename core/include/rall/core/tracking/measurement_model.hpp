@@ -35,8 +35,10 @@ class MeasurementModel {
  public:
   virtual ~MeasurementModel() = default;
   // scan, map_crop: CV_32F, config().image_px square (rall/core/model_inputs.hpp).
-  virtual OffsetMeasurement measure(const cv::Mat& scan, const cv::Mat& map_crop,
-                                    const Pose2& at) = 0;
+  // embedding_distance is computed only when asked (a pass over the whole difference tensor
+  // that tracking does not need); otherwise it is 0.
+  virtual OffsetMeasurement measure(const cv::Mat& scan, const cv::Mat& map_crop, const Pose2& at,
+                                    bool with_embedding_distance = false) = 0;
   virtual const ModelConfig& config() const = 0;
 };
 
