@@ -11,8 +11,11 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
 
   auto ta = std::make_shared<TrainArgs>();
   auto* train = app.add_subcommand("train", "Train the measurement model (stage l12 or l3)");
-  train->add_option("--stage", ta->stage, "l12 (L1 + L2) | l3 (through the Kalman filter)")
-      ->check(CLI::IsMember({"l12", "l3"}))
+  train
+      ->add_option("--stage", ta->stage,
+                   "identity (embedding warm start) | l12 (L1 + L2) | l3 (through the Kalman "
+                   "filter)")
+      ->check(CLI::IsMember({"identity", "l12", "l3"}))
       ->capture_default_str();
   train->add_option("--preset", ta->preset, "quick | paper | release | ... | CONFIG.json")
       ->capture_default_str();
@@ -31,12 +34,22 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
   train->add_option("--batch", ta->batch, "Samples (l12) or runs (l3) per step")
       ->capture_default_str();
   train->add_option("--lr", ta->lr, "Adam learning rate")->capture_default_str();
+  train
+      ->add_option("--patch-lr-scale", ta->patch_lr_scale,
+                   "The patch network's learning rate relative to --lr")
+      ->capture_default_str();
   train->add_option("--seed", ta->seed, "Seed of the samples")->capture_default_str();
   train->add_option("--validate-every", ta->validate_every, "Steps")->capture_default_str();
   train->add_option("--checkpoint-every", ta->checkpoint_every, "Steps")->capture_default_str();
   train
       ->add_option("--validation-samples", ta->validation_samples,
                    "Size of the fixed validation set")
+      ->capture_default_str();
+  train
+      ->add_option("--patch-init", ta->patch_init,
+                   "Start of a patch network not in --init: mismatch (each candidate scored by "
+                   "its own difference channel) | random")
+      ->check(CLI::IsMember({"mismatch", "random"}))
       ->capture_default_str();
   train->add_flag("--resume", ta->resume, "Continue from OUT's checkpoint");
   out.push_back({train, [ta] { return run_train(*ta); }});

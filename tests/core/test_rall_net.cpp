@@ -170,3 +170,38 @@ TEST(RallNet, OneStepOnL1L2ReachesEveryConvolutionAndLowersTheLoss) {
   const double after = loss_of().item<double>();
   EXPECT_LT(after, before) << "one SGD step did not lower L1 + L2 on the fixed batch";
 }
+
+TEST(PatchNet, MismatchInitScoresEachCandidateByItsOwnChannel) {
+  torch::NoGradGuard no_grad;
+  const int64_t n = 27;
+  PatchNet net(n, 2);
+  net->init_as_mismatch_detector();
+  // Per-candidate statistics that differ: the zero threshold must not let them reorder scores.
+  for (const auto& m : net->modules(false))
+    if (auto* bn = m->as<torch::nn::BatchNorm2d>()) {
+      bn->running_mean.copy_(torch::linspace(0.1, 2.0, n));
+      bn->running_var.copy_(torch::linspace(0.5, 3.0, n));
+    }
+  net->zero_threshold_batch_norm();
+  net->eval();
+  torch::manual_seed(4);
+  // Channel c: noise plus a positive mismatch growing with |c - 13|; channel 13 has none.
+  torch::Tensor d = 0.01 * torch::randn({1, n, 64, 64});
+  for (int64_t c = 0; c < n; ++c) d[0][c] += 0.1 * std::abs(static_cast<double>(c - 13));
+  const torch::Tensor s = net->forward(d)[0];
+  EXPECT_EQ(s.argmin().item<int64_t>(), 13);
+  for (int64_t c = 0; c < 12; ++c)  // monotone in the mismatch on either side
+    EXPECT_GT(s[c].item<double>(), s[c + 1].item<double>()) << c;
+  // No cross talk: changing one candidate's channel leaves every other score as it was.
+  torch::Tensor d2 = d.clone();
+  d2[0][5] += 1.0;
+  const torch::Tensor s2 = net->forward(d2)[0];
+  EXPECT_GT(s2[5].item<double>(), s[5].item<double>() + 0.1);
+  for (int64_t c = 0; c < n; ++c)
+    if (c != 5) {
+      EXPECT_NEAR(s2[c].item<double>(), s[c].item<double>(), 1e-5) << c;
+    }
+  // The temperature scales the scores.
+  net->scale_scores(3.0);
+  EXPECT_TRUE(torch::allclose(net->forward(d)[0], 3.0 * s, 1e-4, 1e-5));
+}

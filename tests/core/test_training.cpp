@@ -142,6 +142,61 @@ TEST(Trainer, StageL3RunsThroughTheFilter) {
   EXPECT_TRUE(std::isfinite(j["l3"].get<double>()));
 }
 
+nlohmann::json logged_entry(const fs::path& log, int64_t step) {
+  std::ifstream in(log);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto j = nlohmann::json::parse(line);
+    if (j.at("step").get<int64_t>() == step && j.contains("val_error")) return j;
+  }
+  return {};
+}
+
+TEST(Trainer, IdentityStageLowersTheReconstructionError) {
+  const SyntheticMap m;
+  const ModelConfig c = small_config();
+  const auto data = synthetic_data(m, c);
+  const fs::path out = fs::path(::testing::TempDir()) / "rall_trainer_identity";
+  fs::remove_all(out);
+  auto o = few_steps(12);
+  o.stage = "identity";
+  o.validate_every = 12;
+  training::train(c, o, data, {out, "", true, false, true});
+  const auto first = logged_entry(out / "log.jsonl", 0), last = logged_entry(out / "log.jsonl", 12);
+  ASSERT_TRUE(first.contains("val_reconstruction_mse"));
+  ASSERT_TRUE(last.contains("val_reconstruction_mse"));
+  EXPECT_LT(last["val_reconstruction_mse"].get<double>(),
+            0.8 * first["val_reconstruction_mse"].get<double>());
+}
+
+TEST(Trainer, MismatchInitNeedsFrozenBatchNormAndBeatsRandomInitAtStepZero) {
+  const SyntheticMap m;
+  ModelConfig c = small_config();
+  const auto data = synthetic_data(m, c);
+  const fs::path root = fs::path(::testing::TempDir()) / "rall_trainer_mismatch";
+  fs::remove_all(root);
+  // The embeddings of a short identity stage, then step-0 validation of both patch inits.
+  auto warm = few_steps(40);
+  warm.stage = "identity";
+  warm.batch = 4;
+  training::train(c, warm, data, {root / "identity", "", true, false, true});
+  auto error_at_zero = [&](const std::string& init) {
+    auto o = few_steps(1);
+    o.patch_init = init;
+    o.validation_samples = 16;
+    training::train(c, o, data,
+                    {root / init, root / "identity" / "model.safetensors", true, false, true});
+    return logged_entry(root / init / "log.jsonl", 0).at("val_error").get<double>();
+  };
+  const double mismatch = error_at_zero("mismatch"), random = error_at_zero("random");
+  EXPECT_LT(mismatch, 0.7 * random) << "mismatch " << mismatch << ", random " << random;
+  auto o = few_steps(1);
+  o.patch_init = "mismatch";
+  c.patch_norm = "sample";
+  EXPECT_THROW(training::train(c, o, data, {root / "bad", "", true, false, true}),
+               std::invalid_argument);
+}
+
 TEST(KalmanTracker, NisOfAConsistentMeasurementIsItsMahalanobisDistance) {
   KalmanTracker kf;
   kf.initialize({1.0, 2.0, 0.3}, Eigen::Matrix3d::Identity());

@@ -90,11 +90,13 @@ int run_train(const TrainArgs& args) {
   o.steps = args.steps;
   o.batch = args.batch;
   o.learning_rate = args.lr;
+  o.patch_lr_scale = args.patch_lr_scale;
   o.seed = args.seed;
   o.threads = args.threads;
   o.validate_every = args.validate_every;
   o.checkpoint_every = args.checkpoint_every;
   o.validation_samples = args.validation_samples;
+  o.patch_init = args.patch_init;
   SequenceInputs inputs(args.train, config);
   const core::training::TrainingData data = data_from(inputs, args);
   if (o.stage == "l3" && !data.odometry)

@@ -41,6 +41,44 @@ PatchNetImpl::PatchNetImpl(int64_t candidates_, int64_t patch_grid_)
     if (p.dim() == 4) p.set_data(p.contiguous(torch::MemoryFormat::ChannelsLast));
 }
 
+void PatchNetImpl::init_as_mismatch_detector() {
+  torch::NoGradGuard no_grad;
+  for (const auto& m : net->modules(/*include_self=*/false)) {
+    auto* conv = m->as<Conv2d>();
+    if (!conv) continue;
+    torch::Tensor& w = conv->weight;
+    const double taps = static_cast<double>(w.size(2) * w.size(3));
+    w.zero_();
+    const torch::Tensor eye =
+        torch::eye(candidates, w.options()).view({candidates, candidates, 1, 1});
+    w.add_(eye * (1.0 / taps));
+    if (conv->bias.defined()) conv->bias.zero_();
+  }
+}
+
+void PatchNetImpl::zero_threshold_batch_norm() {
+  torch::NoGradGuard no_grad;
+  for (const auto& m : net->modules(/*include_self=*/false)) {
+    auto* bn = m->as<BatchNorm2d>();
+    if (!bn) continue;
+    // One mean and variance for every candidate: per-candidate statistics would rescale each
+    // candidate's score differently and favour some candidates whatever the input.
+    bn->running_mean.fill_(bn->running_mean.mean().item<double>());
+    bn->running_var.fill_(bn->running_var.mean().item<double>());
+    const torch::Tensor std = (bn->running_var + bn->options.eps()).sqrt();
+    bn->bias.copy_(bn->weight * bn->running_mean / std);
+  }
+}
+
+void PatchNetImpl::scale_scores(double factor) {
+  torch::NoGradGuard no_grad;
+  torch::nn::BatchNorm2dImpl* last = nullptr;
+  for (const auto& m : net->modules(/*include_self=*/false))
+    if (auto* bn = m->as<BatchNorm2d>()) last = bn;
+  last->weight.mul_(factor);
+  last->bias.mul_(factor);
+}
+
 torch::Tensor PatchNetImpl::patches_of(const torch::Tensor& d) const {
   const int64_t k = patch_grid, n = d.size(0), p = d.size(1) / k;
   return d.reshape({n, k, p, k, p}).permute({1, 3, 0, 2, 4}).reshape({k * k, n, p, p});

@@ -96,6 +96,24 @@ struct StepLosses {
   double l1 = 0, l2 = 0, l3 = 0;
 };
 
+// Each image scaled to zero mean and unit deviation, negatives cut: what a feature head
+// (instance norm without affine, then ReLU) can reproduce.
+torch::Tensor standardized_positive(const torch::Tensor& images) {
+  const torch::Tensor mean = images.mean({2, 3}, /*keepdim=*/true);
+  const torch::Tensor std = images.std({2, 3}, /*unbiased=*/true, /*keepdim=*/true);
+  return ((images - mean) / (std + 1e-5)).relu();
+}
+
+// Stage identity: the radar branch (mask, radar U-Net, head) and the lidar branch each
+// reproduce their own standardized input; l1 and l2 carry the two mean squared errors.
+StepLosses identity_step(nn::RallNet& net, const OffsetBatch& batch) {
+  const torch::Tensor scan_loss =
+      torch::mse_loss(net->embedding->embed_scan(batch.scan), standardized_positive(batch.scan));
+  const torch::Tensor map_loss =
+      torch::mse_loss(net->embedding->embed_map(batch.map), standardized_positive(batch.map));
+  return {scan_loss + map_loss, scan_loss.item<double>(), map_loss.item<double>(), 0.0};
+}
+
 StepLosses l12_step(nn::RallNet& net, const OffsetBatch& batch) {
   const nn::OffsetDistribution d = net->forward(batch.scan, batch.map);
   const nn::OffsetLosses losses = nn::offset_losses(d, batch.truth, net->grid, net->config);
@@ -152,29 +170,53 @@ StepLosses l3_step(nn::RallNet& net, const RunBatch& runs, const TrainingData& d
   return out;
 }
 
-struct ValidationError {
-  double x_m = 0, y_m = 0, theta_deg = 0;
-  double combined() const { return (x_m + y_m + theta_deg) / 3.0; }
+struct Validation {
+  nlohmann::json fields;  // log entries, units in the names
+  double error = 0.0;     // what best.safetensors and the plateau stop compare
+  std::string text;       // for the progress output
 };
 
-ValidationError validate(nn::RallNet& net, const std::vector<OffsetBatch>& chunks) {
+// Stages l12 and l3: the mean absolute error per axis of the offset estimates.
+Validation validate_offsets(nn::RallNet& net, const std::vector<OffsetBatch>& chunks) {
   torch::NoGradGuard no_grad;
   net->eval();
-  ValidationError e;
+  double x_m = 0, y_m = 0, theta_deg = 0;
   int64_t n = 0;
   for (const OffsetBatch& chunk : chunks) {
     const torch::Tensor err = (net->forward(chunk.scan, chunk.map).mean - chunk.truth).abs();
     const torch::Tensor sums = err.sum(0);
-    e.x_m += sums[0].item<double>();
-    e.y_m += sums[1].item<double>();
-    e.theta_deg += sums[2].item<double>() * kRadToDeg;
+    x_m += sums[0].item<double>();
+    y_m += sums[1].item<double>();
+    theta_deg += sums[2].item<double>() * kRadToDeg;
     n += err.size(0);
   }
   net->set_training(true);
-  e.x_m /= n;
-  e.y_m /= n;
-  e.theta_deg /= n;
-  return e;
+  x_m /= n;
+  y_m /= n;
+  theta_deg /= n;
+  Validation v;
+  v.error = (x_m + y_m + theta_deg) / 3.0;
+  v.fields = {
+      {"val_x_m", x_m}, {"val_y_m", y_m}, {"val_theta_deg", theta_deg}, {"val_error", v.error}};
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%.3f m, %.3f m, %.3f deg (mean %.3f)", x_m, y_m, theta_deg,
+                v.error);
+  v.text = buf;
+  return v;
+}
+
+// Stage identity: the mean of the two reconstruction errors.
+Validation validate_identity(nn::RallNet& net, const std::vector<OffsetBatch>& chunks) {
+  torch::NoGradGuard no_grad;
+  net->eval();
+  double sum = 0;
+  for (const OffsetBatch& chunk : chunks) sum += identity_step(net, chunk).total.item<double>();
+  net->set_training(true);
+  Validation v;
+  v.error = sum / static_cast<double>(chunks.size());
+  v.fields = {{"val_reconstruction_mse", v.error}, {"val_error", v.error}};
+  v.text = "reconstruction mse " + std::to_string(v.error);
+  return v;
 }
 
 // "frozen" batch norm: before the first step, the similarity network's running statistics are
@@ -198,30 +240,75 @@ void calibrate_batch_norm(nn::RallNet& net, const std::vector<OffsetBatch>& batc
   net->set_training(true);
 }
 
+// After a mismatch initialisation: scales the scores so that their spread over the candidates
+// is kMismatchScoreSpread on the calibration samples, a softmin that is neither flat (no
+// gradient towards the right candidate) nor a near one-hot (confidently wrong early on).
+constexpr double kMismatchScoreSpread = 2.0;
+void calibrate_mismatch_temperature(nn::RallNet& net, const std::vector<OffsetBatch>& batches) {
+  torch::NoGradGuard no_grad;
+  net->eval();
+  double spread = 0;
+  int64_t samples = 0;
+  for (const OffsetBatch& b : batches) {
+    const torch::Tensor scores = net->similarity(net->difference_tensor(b.scan, b.map));
+    spread += scores.std(1).sum().item<double>();
+    samples += scores.size(0);
+  }
+  spread /= static_cast<double>(samples);
+  if (spread > 0) net->patch_net->scale_scores(kMismatchScoreSpread / spread);
+  net->set_training(true);
+}
+
 double learning_rate_at(const TrainingOptions& o, int64_t step) {
   return o.learning_rate * std::pow(o.lr_decay, static_cast<double>(step / o.lr_decay_every));
 }
 
-void set_learning_rate(torch::optim::Adam& optimizer, double lr) {
-  for (auto& group : optimizer.param_groups())
-    static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+// Group 0: the embedding networks; group 1: the similarity network, at patch_lr_scale times the
+// rate. Adam moves every weight by about the rate per step whatever its gradient, and the
+// similarity network's n-to-n convolutions sum n * 16 such moves into each output: at the
+// embeddings' rate one step undoes a mismatch initialisation.
+void set_learning_rate(torch::optim::Adam& optimizer, double lr, double patch_lr_scale) {
+  auto& groups = optimizer.param_groups();
+  for (std::size_t g = 0; g < groups.size(); ++g)
+    static_cast<torch::optim::AdamOptions&>(groups[g].options())
+        .lr(g == 0 ? lr : lr * patch_lr_scale);
+}
+
+torch::optim::Adam make_optimizer(nn::RallNet& net, const TrainingOptions& o) {
+  torch::nn::Module& similarity = net->config.use_patch_net
+                                      ? static_cast<torch::nn::Module&>(*net->patch_net)
+                                      : *net->whole_image_net;
+  std::vector<torch::optim::OptimizerParamGroup> groups;
+  groups.emplace_back(net->embedding->parameters());
+  groups.emplace_back(similarity.parameters());
+  torch::optim::Adam optimizer(groups, torch::optim::AdamOptions(o.learning_rate));
+  set_learning_rate(optimizer, o.learning_rate, o.patch_lr_scale);
+  return optimizer;
 }
 
 void check_inputs(const ModelConfig& config, const TrainingOptions& o, const TrainingData& data) {
   validate(config);
-  if (o.stage != "l12" && o.stage != "l3")
-    throw std::invalid_argument("training stage must be l12 or l3, got '" + o.stage + "'");
+  if (o.stage != "l12" && o.stage != "l3" && o.stage != "identity")
+    throw std::invalid_argument("training stage must be identity, l12 or l3, got '" + o.stage +
+                                "'");
   if (o.steps < 1 || o.batch < 1 || o.checkpoint_every < 1 || o.validate_every < 1 ||
-      o.lr_decay_every < 1 || o.validation_samples < 1 || o.threads < 1 || !(o.learning_rate > 0.0))
+      o.lr_decay_every < 1 || o.validation_samples < 1 || o.threads < 1 ||
+      !(o.learning_rate > 0.0) || !(o.patch_lr_scale > 0.0))
     throw std::invalid_argument(
         "training options: steps, batch, checkpoint_every, "
-        "validate_every, lr_decay_every, validation_samples, threads and "
-        "learning_rate must be positive");
+        "validate_every, lr_decay_every, validation_samples, threads, "
+        "learning_rate and patch_lr_scale must be positive");
   if (data.train_frames.empty() || data.validation_frames.empty())
     throw std::invalid_argument("training data '" + data.description +
                                 "': no training or no validation frames");
   if (!data.gt || !data.scan || !data.map_crop)
     throw std::invalid_argument("training data: gt, scan and map_crop are required");
+  if (o.patch_init != "random" && o.patch_init != "mismatch")
+    throw std::invalid_argument("patch_init must be random or mismatch, got '" + o.patch_init +
+                                "'");
+  if (o.patch_init == "mismatch" && (!config.use_patch_net || config.patch_norm != "frozen"))
+    throw std::invalid_argument(
+        "patch_init mismatch needs the patch network with patch_norm frozen");
   if (o.stage == "l3") {
     if (!data.odometry)
       throw std::invalid_argument("training stage l3 needs odometry between frames");
@@ -262,6 +349,9 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
                              " already holds a checkpoint: pass --resume or use another folder");
 
   nn::RallNet net(config);
+  const bool fresh_patch_net = run.init_weights.empty() || run.init_is_embedding_only;
+  const bool mismatch_init = fresh_patch_net && o.patch_init == "mismatch";
+  if (mismatch_init) net->patch_net->init_as_mismatch_detector();
   if (!run.init_weights.empty() && !(run.resume && has_checkpoint(run.out_dir))) {
     if (run.init_is_embedding_only)
       nn::load_embedding_weights(net, run.init_weights);
@@ -269,7 +359,7 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
       net = nn::load_model(run.init_weights, config);
   }
   net->set_training(true);
-  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
+  torch::optim::Adam optimizer = make_optimizer(net, o);
 
   CheckpointState state;
   state.options = to_json(o);
@@ -322,7 +412,11 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
   std::ofstream log(log_path, std::ios::app);
   TrainingResult result;
   const int64_t first_step = state.step;
-  if (first_step == 0 && config.patch_norm == "frozen") {
+  auto validate = [&] {
+    return o.stage == "identity" ? validate_identity(net, validation)
+                                 : validate_offsets(net, validation);
+  };
+  if (first_step == 0 && config.patch_norm == "frozen" && o.stage != "identity") {
     std::vector<OffsetBatch> calibration;
     for (int b = 0; b < 4; ++b) {
       std::vector<OffsetSample> samples;
@@ -332,22 +426,22 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
       calibration.push_back(make_offset_batch(samples, data));
     }
     calibrate_batch_norm(net, calibration);
+    if (mismatch_init) {
+      net->patch_net->zero_threshold_batch_norm();
+      calibrate_mismatch_temperature(net, calibration);
+    }
   }
   if (first_step == 0) {
-    const ValidationError e = validate(net, validation);
-    state.validation_history.push_back({{"step", 0}, {"error", e.combined()}});
-    log << nlohmann::json{{"step", 0},
-                          {"val_x_m", e.x_m},
-                          {"val_y_m", e.y_m},
-                          {"val_theta_deg", e.theta_deg},
-                          {"val_error", e.combined()}}
-               .dump()
-        << "\n";
+    const Validation v = validate();
+    state.validation_history.push_back({{"step", 0}, {"error", v.error}});
+    nlohmann::json entry = v.fields;
+    entry["step"] = 0;
+    log << entry.dump() << "\n";
     log.flush();
   }
   std::future<OffsetBatch> next_l12;
   std::future<RunBatch> next_l3;
-  if (o.stage == "l12")
+  if (o.stage != "l3")
     next_l12 = std::async(std::launch::async, prepare_l12, state.step);
   else
     next_l3 = std::async(std::launch::async, prepare_l3, state.step);
@@ -355,12 +449,12 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
   double smoothed = std::nan("");
   for (int64_t step = state.step; step < o.steps; ++step) {
     const auto t0 = std::chrono::steady_clock::now();
-    set_learning_rate(optimizer, learning_rate_at(o, step));
+    set_learning_rate(optimizer, learning_rate_at(o, step), o.patch_lr_scale);
     StepLosses losses;
-    if (o.stage == "l12") {
+    if (o.stage != "l3") {
       const OffsetBatch batch = next_l12.get();
       if (step + 1 < o.steps) next_l12 = std::async(std::launch::async, prepare_l12, step + 1);
-      losses = l12_step(net, batch);
+      losses = o.stage == "l12" ? l12_step(net, batch) : identity_step(net, batch);
     } else {
       const RunBatch runs = next_l3.get();
       if (step + 1 < o.steps) next_l3 = std::async(std::launch::async, prepare_l3, step + 1);
@@ -376,31 +470,26 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
     smoothed = std::isnan(smoothed) ? loss : 0.98 * smoothed + 0.02 * loss;
     const double step_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    nlohmann::json entry = {{"step", step + 1},
-                            {"loss", loss},
-                            {"l1", losses.l1},
-                            {"l2", losses.l2},
-                            {"lr", learning_rate_at(o, step)},
-                            {"step_s", step_s}};
+    nlohmann::json entry = {
+        {"step", step + 1}, {"loss", loss}, {"lr", learning_rate_at(o, step)}, {"step_s", step_s}};
+    entry[o.stage == "identity" ? "scan_mse" : "l1"] = losses.l1;
+    entry[o.stage == "identity" ? "map_mse" : "l2"] = losses.l2;
     if (o.stage == "l3") entry["l3"] = losses.l3;
     state.step = step + 1;
     bool stop = false;
     if (state.step % o.validate_every == 0 || state.step == o.steps) {
-      const ValidationError e = validate(net, validation);
-      entry["val_x_m"] = e.x_m;
-      entry["val_y_m"] = e.y_m;
-      entry["val_theta_deg"] = e.theta_deg;
-      entry["val_error"] = e.combined();
-      stop = plateaued(o, state.validation_history, state.step, e.combined());
-      state.validation_history.push_back({{"step", state.step}, {"error", e.combined()}});
-      if (e.combined() < state.best_validation_error) {
-        state.best_validation_error = e.combined();
+      const Validation v = validate();
+      entry.update(v.fields);
+      stop = plateaued(o, state.validation_history, state.step, v.error);
+      state.validation_history.push_back({{"step", state.step}, {"error", v.error}});
+      if (v.error < state.best_validation_error) {
+        state.best_validation_error = v.error;
         state.best_step = state.step;
         nn::save_model(run.out_dir / "best.safetensors", net);
       }
       if (!run.quiet)
-        std::fprintf(stderr, "\nvalidation at step %lld: %.3f m, %.3f m, %.3f deg (mean %.3f)\n",
-                     static_cast<long long>(state.step), e.x_m, e.y_m, e.theta_deg, e.combined());
+        std::fprintf(stderr, "\nvalidation at step %lld: %s\n", static_cast<long long>(state.step),
+                     v.text.c_str());
     }
     log << entry.dump() << "\n";
     log.flush();

@@ -10,6 +10,7 @@ nlohmann::json to_json(const TrainingOptions& o) {
           {"steps", o.steps},
           {"batch", o.batch},
           {"learning_rate", o.learning_rate},
+          {"patch_lr_scale", o.patch_lr_scale},
           {"lr_decay", o.lr_decay},
           {"lr_decay_every", o.lr_decay_every},
           {"checkpoint_every", o.checkpoint_every},
@@ -18,6 +19,7 @@ nlohmann::json to_json(const TrainingOptions& o) {
           {"early_stop_change", o.early_stop_change},
           {"early_stop_window", o.early_stop_window},
           {"l12_weight_in_l3", o.l12_weight_in_l3},
+          {"patch_init", o.patch_init},
           {"seed", o.seed},
           {"threads", o.threads}};
 }
@@ -42,6 +44,7 @@ TrainingOptions training_options_from_json(const nlohmann::json& j, const std::s
   read("steps", o.steps);
   read("batch", o.batch);
   read("learning_rate", o.learning_rate);
+  read("patch_lr_scale", o.patch_lr_scale);
   read("lr_decay", o.lr_decay);
   read("lr_decay_every", o.lr_decay_every);
   read("checkpoint_every", o.checkpoint_every);
@@ -50,6 +53,7 @@ TrainingOptions training_options_from_json(const nlohmann::json& j, const std::s
   read("early_stop_change", o.early_stop_change);
   read("early_stop_window", o.early_stop_window);
   read("l12_weight_in_l3", o.l12_weight_in_l3);
+  read("patch_init", o.patch_init);
   read("seed", o.seed);
   read("threads", o.threads);
   return o;

@@ -16,6 +16,22 @@ struct PatchNetImpl : torch::nn::Module {
   torch::Tensor forward(const torch::Tensor& difference);
   torch::Tensor patches_of(const torch::Tensor& sample_difference) const;  // (k^2, n, 32, 32)
 
+  // A starting point for training (instead of the default random one): every convolution
+  // averages its own candidate's channel (no weights between candidates; training adds them), so
+  // the network scores each candidate by its own part of the difference tensor alone, as the
+  // mean-absolute-difference baseline does. Call zero_threshold_batch_norm() once the batch-norm
+  // statistics are set.
+  void init_as_mismatch_detector();
+  // Sets each batch norm's shift so that it maps 0 to 0 (beta = gamma mean / std): the first
+  // ReLU then rectifies the signed difference itself, and the later ones, fed non-negative
+  // values, pass them through, so the score grows with the candidate's mismatch.
+  // Also gives every candidate the same statistics (their means over the candidates).
+  void zero_threshold_batch_norm();
+  // Multiplies the scores by `factor` (the last batch norm's scale and shift; after
+  // zero_threshold_batch_norm the scores are proportional to that scale): the softmin's
+  // temperature.
+  void scale_scores(double factor);
+
   int64_t candidates, patch_grid;
   // Training with batch-norm statistics: per sample (each sample's patches a batch of their
   // own) or over every patch of the batch.

@@ -1,5 +1,10 @@
 #pragma once
 // Training of the measurement model (no LibTorch in this interface):
+//   stage identity: a warm start for the embedding networks (not in the paper): the radar and
+//              the lidar branch each learn to reproduce their own input, standardized per image
+//              with negatives cut, so that with a mismatch-initialised patch network
+//              (patch_init "mismatch") training starts from the mean-difference baseline
+//              instead of from noise;
 //   stage l12: single frames, the map cropped at a random offset from GT within the candidate
 //              range (uniform per axis), loss L1 + L2 (paper Sec. III-B);
 //   stage l3:  runs of config.l3_run_frames consecutive frames through the differentiable
@@ -27,11 +32,12 @@
 namespace rall::core::training {
 
 struct TrainingOptions {
-  std::string stage = "l12";  // l12 | l3
+  std::string stage = "l12";  // identity | l12 | l3
   int64_t steps = 20000;      // total, counting steps done before a resume
   int batch = 1;
   double learning_rate = 1e-4;
-  double lr_decay = 0.5;  // the rate is multiplied by this every lr_decay_every steps
+  double patch_lr_scale = 1.0;  // the similarity network's rate relative to the embeddings'
+  double lr_decay = 0.5;        // the rate is multiplied by this every lr_decay_every steps
   int64_t lr_decay_every = 8000;
   int64_t checkpoint_every = 100;
   int64_t validate_every = 500;
@@ -41,6 +47,9 @@ struct TrainingOptions {
   double early_stop_change = 0.05;
   int64_t early_stop_window = 2000;
   double l12_weight_in_l3 = 1.0;  // stage l3: weight of the per-update L1 + L2 next to L3
+  // How a patch network that does not come from the init weights starts: "random" (LibTorch's
+  // default) or "mismatch" (PatchNetImpl::init_as_mismatch_detector; needs patch_norm frozen).
+  std::string patch_init = "random";
   uint64_t seed = 1;
   int threads = 2;
 };
