@@ -92,7 +92,10 @@ int main(int argc, char** argv) {
   demo_cmd->add_option("--seed", demo.seed, "Random seed")->capture_default_str();
   demo_cmd->add_option("--frames", demo.frames, "Frames at 4 Hz (300 or more)")
       ->capture_default_str();
-  demo_cmd->add_option("--threads", demo.threads, "Render threads")->capture_default_str();
+  demo_cmd->add_option("--threads", demo.threads, "Render and torch threads")
+      ->capture_default_str();
+  demo_cmd->add_option("--weights", demo.weights,
+                       "Model for the localization (default: the committed quick model)");
 
   RadarToCartArgs rc;
   auto* radar_to_cart =

@@ -37,6 +37,7 @@ int run_embed(const EmbedArgs& args);
 
 struct DemoArgs {
   std::string out = "out/demo";
+  std::string weights;  // "" : the committed quick model (results/models/)
   unsigned seed = 7;
   int frames = 400;
   int threads = 2;

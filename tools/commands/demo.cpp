@@ -1,13 +1,17 @@
 // The README's main job on a fresh machine: a procedural world, simulated CTS350-X radar along
-// a loop through it, read back through sequence.json like any dataset, a report and a picture.
+// a loop through it, read back through sequence.json like any dataset, then localization along
+// the loop with the committed quick model (rall track: KF on the network's measurements, ICP
+// odometry), a report and pictures.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include <opencv2/imgproc.hpp>
 
 #include "commands.hpp"
+#include "commands/localization.hpp"
 #include "rall/datasets/png_file.hpp"
 #include "rall/datasets/polar_to_cartesian.hpp"
 #include "rall/datasets/pose_file.hpp"
@@ -21,11 +25,41 @@
 #include "rall/tools/provenance.hpp"
 #include "summary.hpp"
 
+#ifndef RALL_SOURCE_DIR
+#define RALL_SOURCE_DIR "."
+#endif
+
 namespace rall::tools {
 
 namespace fs = std::filesystem;
 
 namespace {
+
+// The committed quick model: stage l3's when present, else stage l12's.
+fs::path default_weights() {
+  const fs::path models = fs::path(RALL_SOURCE_DIR) / "results" / "models";
+  for (const char* run : {"quick-l12-l3", "quick-l12"})
+    if (fs::exists(models / run / "model.safetensors")) return models / run / "model.safetensors";
+  throw std::runtime_error("rall demo: no committed model under " + models.string() +
+                           " (quick-l12-l3/ or quick-l12/model.safetensors); pass --weights FILE");
+}
+
+// Localization along the loop from GT at the first frame; returns the summary for the report.
+nlohmann::json track_the_loop(const DemoArgs& args, const fs::path& out) {
+  TrackArgs track;
+  track.sequence = (out / "sequence").string();
+  track.weights = args.weights.empty() ? default_weights().string() : args.weights;
+  track.out = (out / "track").string();
+  track.threads = args.threads;
+  std::cout << "rall demo: localizing along the loop with " << track.weights << "\n";
+  run_track(track);
+  std::ifstream in(out / "track" / "report.json");
+  const nlohmann::json r = nlohmann::json::parse(in);
+  return {{"method", r.at("method")},     {"weights", track.weights},
+          {"ate", r.at("ate")},           {"diverged", r.at("diverged")},
+          {"recovery", r.at("recovery")}, {"timing_ms_per_frame", r.at("timing_ms_per_frame")},
+          {"report", "track/report.json"}};
+}
 
 std::vector<core::Pose2> dead_reckoning(const core::Pose2& start,
                                         const std::vector<core::Pose2>& steps) {
@@ -85,8 +119,11 @@ int run_demo(const DemoArgs& args) {
   report["world"] = {{"seed", args.seed},
                      {"loop_length_m", world.loop_length_m},
                      {"world_size_m", world.world_size_m}};
-  report["provenance"] = make_provenance(
-      {out / "world/map.png", out / "world/gt.txt", out / "world/odom.txt"}, "simulated");
+  report["tracking"] = track_the_loop(args, out);
+  report["provenance"] =
+      make_provenance({out / "world/map.png", out / "world/gt.txt", out / "world/odom.txt",
+                       report["tracking"]["weights"].get<std::string>()},
+                      "simulated");
   metrics::write_text_atomically(out / "report.json", report.dump(2) + "\n");
 
   core::MapInfo info = core::read_map_json(sequence.map_json());
@@ -106,10 +143,17 @@ int run_demo(const DemoArgs& args) {
   cv::hconcat(std::vector<cv::Mat>{tracks, radar}, picture);
   datasets::write_png_atomically(out / "demo.png", picture);
 
+  std::cout << "odometry alone:\n";
   print_summary(std::cout, report);
+  const nlohmann::json& ate = report["tracking"]["ate"];
+  std::printf("localization (%s): ATE trans RMSE %.3f m, median %.3f m; rot RMSE %.3f deg%s\n",
+              report["tracking"]["method"].value("label", "?").c_str(),
+              ate.value("trans_rmse_m", 0.0), ate.value("trans_median_m", 0.0),
+              ate.value("rot_rmse_deg", 0.0),
+              report["tracking"].value("diverged", false) ? " (diverged)" : "");
   const double s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  std::printf("wrote %s, %s, world/, sequence/ in %.0f s (radar_source: simulated)\n",
+  std::printf("wrote %s, %s, world/, sequence/, track/ in %.0f s (radar_source: simulated)\n",
               (out / "report.json").c_str(), (out / "demo.png").c_str(), s);
   return 0;
 }

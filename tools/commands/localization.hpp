@@ -8,11 +8,11 @@ namespace rall::tools {
 struct TrainArgs {
   std::string stage = "l12", preset = "quick", train, train_frames = "0:7580", val_frames;
   std::string init, out, options;
-  std::string patch_init = "random";
+  std::string patch_init = "mismatch";
   bool init_full_model = false;
   long long steps = 20000;
   int threads = 2, batch = 1;
-  double lr = 1e-4, patch_lr_scale = 1.0;
+  double lr = 1e-4, patch_lr_scale = 0.01;
   unsigned long long seed = 1;
   long long validate_every = 500, checkpoint_every = 100;
   int validation_samples = 48;

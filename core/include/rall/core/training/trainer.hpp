@@ -36,7 +36,7 @@ struct TrainingOptions {
   int64_t steps = 20000;      // total, counting steps done before a resume
   int batch = 1;
   double learning_rate = 1e-4;
-  double patch_lr_scale = 1.0;  // the similarity network's rate relative to the embeddings'
+  double patch_lr_scale = 0.01;  // the similarity network's rate relative to the embeddings'
   double lr_decay = 0.5;        // the rate is multiplied by this every lr_decay_every steps
   int64_t lr_decay_every = 8000;
   int64_t checkpoint_every = 100;
@@ -49,7 +49,7 @@ struct TrainingOptions {
   double l12_weight_in_l3 = 1.0;  // stage l3: weight of the per-update L1 + L2 next to L3
   // How a patch network that does not come from the init weights starts: "random" (LibTorch's
   // default) or "mismatch" (PatchNetImpl::init_as_mismatch_detector; needs patch_norm frozen).
-  std::string patch_init = "random";
+  std::string patch_init = "mismatch";
   uint64_t seed = 1;
   int threads = 2;
 };
