@@ -15,9 +15,10 @@ add_test(NAME sim_vs_real_regression
                  ${RALL_SHARED_DATA_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/sim_vs_real)
 set_tests_properties(sim_vs_real_regression PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
-# The README's main job, shortened: world, simulated radar, localization, report and pictures.
+# The README's main job, shortened: world, simulated radar, localization, report and pictures;
+# the localization's ATE against results/baselines/demo_track.json (+-0.3 m, +-0.3 deg).
 add_test(NAME demo_smoke
-         COMMAND bash -c "$<TARGET_FILE:rall> demo --frames 300 --out ${CMAKE_BINARY_DIR}/demo_smoke && test -s ${CMAKE_BINARY_DIR}/demo_smoke/report.json && test -s ${CMAKE_BINARY_DIR}/demo_smoke/demo.png && grep -q '\"radar_source\": \"simulated\"' ${CMAKE_BINARY_DIR}/demo_smoke/report.json && grep -q '\"tracking\"' ${CMAKE_BINARY_DIR}/demo_smoke/report.json && test -s ${CMAKE_BINARY_DIR}/demo_smoke/track/report.json && test -s ${CMAKE_BINARY_DIR}/demo_smoke/track/track.png")
+         COMMAND bash -c "$<TARGET_FILE:rall> demo --frames 300 --out ${CMAKE_BINARY_DIR}/demo_smoke && test -s ${CMAKE_BINARY_DIR}/demo_smoke/report.json && test -s ${CMAKE_BINARY_DIR}/demo_smoke/demo.png && grep -q '\"radar_source\": \"simulated\"' ${CMAKE_BINARY_DIR}/demo_smoke/report.json && grep -q '\"tracking\"' ${CMAKE_BINARY_DIR}/demo_smoke/report.json && test -s ${CMAKE_BINARY_DIR}/demo_smoke/track/report.json && test -s ${CMAKE_BINARY_DIR}/demo_smoke/track/track.png && $<TARGET_FILE:rall> check --baseline ${CMAKE_SOURCE_DIR}/results/baselines/demo_track.json --report ${CMAKE_BINARY_DIR}/demo_smoke/track/report.json --rel-tol 0 --abs-tol 0.3")
 # Alone: its torch threads beside another test's oversubscribe the 2 cores many times over.
 set_tests_properties(demo_smoke PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 
