@@ -197,6 +197,24 @@ TEST(Trainer, MismatchInitNeedsFrozenBatchNormAndBeatsRandomInitAtStepZero) {
                std::invalid_argument);
 }
 
+TEST(Trainer, StageL3FromAFullModelStartsFromThatModel) {
+  const SyntheticMap m;
+  ModelConfig c = small_config();
+  c.l3_run_frames = 3;
+  const auto data = synthetic_data(m, c);
+  const fs::path root = fs::path(::testing::TempDir()) / "rall_trainer_l3_from_l12";
+  fs::remove_all(root);
+  training::train(c, few_steps(2), data, {root / "l12", "", true, false, true});
+  auto o = few_steps(1);
+  o.stage = "l3";
+  training::train(c, o, data,
+                  {root / "l3", root / "l12" / "model.safetensors", false, false, true});
+  // Same validation set (same seed and frames), same weights: the same error, so nothing (such as
+  // a batch-norm recalibration) changed the model before the first step.
+  EXPECT_NEAR(logged_entry(root / "l3" / "log.jsonl", 0).at("val_error").get<double>(),
+              logged_entry(root / "l12" / "log.jsonl", 2).at("val_error").get<double>(), 1e-6);
+}
+
 TEST(KalmanTracker, NisOfAConsistentMeasurementIsItsMahalanobisDistance) {
   KalmanTracker kf;
   kf.initialize({1.0, 2.0, 0.3}, Eigen::Matrix3d::Identity());

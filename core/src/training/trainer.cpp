@@ -416,7 +416,10 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
     return o.stage == "identity" ? validate_identity(net, validation)
                                  : validate_offsets(net, validation);
   };
-  if (first_step == 0 && config.patch_norm == "frozen" && o.stage != "identity") {
+  // Only a new similarity network is calibrated: recalibrating a loaded one (stage l3 from
+  // stage l12's model) would replace the statistics its weights were trained with.
+  if (first_step == 0 && config.patch_norm == "frozen" && o.stage != "identity" &&
+      fresh_patch_net) {
     std::vector<OffsetBatch> calibration;
     for (int b = 0; b < 4; ++b) {
       std::vector<OffsetSample> samples;
