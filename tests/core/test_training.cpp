@@ -47,6 +47,13 @@ training::TrainingData synthetic_data(const SyntheticMap& m, const ModelConfig& 
   return d;
 }
 
+// An empty folder under the test temp dir.
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / name;
+  fs::remove_all(dir);
+  return dir;
+}
+
 std::vector<double> logged_losses(const fs::path& log) {
   std::vector<double> out;
   std::ifstream in(log);
@@ -100,8 +107,7 @@ TEST(Trainer, ResumedRunRepeatsTheUninterruptedLosses) {
   const SyntheticMap m;
   const ModelConfig c = small_config();
   const auto data = synthetic_data(m, c);
-  const fs::path root = fs::path(::testing::TempDir()) / "rall_trainer_resume";
-  fs::remove_all(root);
+  const fs::path root = fresh_dir("rall_trainer_resume");
   training::TrainingRun straight{root / "straight", "", true, false, true};
   training::train(c, few_steps(4), data, straight);
   training::TrainingRun split{root / "split", "", true, false, true};
@@ -129,8 +135,7 @@ TEST(Trainer, StageL3RunsThroughTheFilter) {
   ModelConfig c = small_config();
   c.l3_run_frames = 3;
   const auto data = synthetic_data(m, c);
-  const fs::path out = fs::path(::testing::TempDir()) / "rall_trainer_l3";
-  fs::remove_all(out);
+  const fs::path out = fresh_dir("rall_trainer_l3");
   auto o = few_steps(2);
   o.stage = "l3";
   training::train(c, o, data, {out, "", true, false, true});
@@ -156,8 +161,7 @@ TEST(Trainer, IdentityStageLowersTheReconstructionError) {
   const SyntheticMap m;
   const ModelConfig c = small_config();
   const auto data = synthetic_data(m, c);
-  const fs::path out = fs::path(::testing::TempDir()) / "rall_trainer_identity";
-  fs::remove_all(out);
+  const fs::path out = fresh_dir("rall_trainer_identity");
   auto o = few_steps(12);
   o.stage = "identity";
   o.validate_every = 12;
@@ -173,8 +177,7 @@ TEST(Trainer, MismatchInitNeedsFrozenBatchNormAndBeatsRandomInitAtStepZero) {
   const SyntheticMap m;
   ModelConfig c = small_config();
   const auto data = synthetic_data(m, c);
-  const fs::path root = fs::path(::testing::TempDir()) / "rall_trainer_mismatch";
-  fs::remove_all(root);
+  const fs::path root = fresh_dir("rall_trainer_mismatch");
   // The embeddings of a short identity stage, then step-0 validation of both patch inits.
   auto warm = few_steps(40);
   warm.stage = "identity";
@@ -202,8 +205,7 @@ TEST(Trainer, StageL3FromAFullModelStartsFromThatModel) {
   ModelConfig c = small_config();
   c.l3_run_frames = 3;
   const auto data = synthetic_data(m, c);
-  const fs::path root = fs::path(::testing::TempDir()) / "rall_trainer_l3_from_l12";
-  fs::remove_all(root);
+  const fs::path root = fresh_dir("rall_trainer_l3_from_l12");
   training::train(c, few_steps(2), data, {root / "l12", "", true, false, true});
   auto o = few_steps(1);
   o.stage = "l3";

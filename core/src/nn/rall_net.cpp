@@ -43,13 +43,16 @@ torch::Tensor RallNetImpl::similarity(const torch::Tensor& d) {
   return config.use_patch_net ? patch_net(d) : whole_image_net(d);
 }
 
+torch::nn::Module& RallNetImpl::similarity_network() {
+  if (config.use_patch_net) return *patch_net;
+  return *whole_image_net;
+}
+
 void RallNetImpl::set_training(bool on) {
   train(on);
   if (!on) return;
-  torch::nn::Module& similarity_net =
-      config.use_patch_net ? static_cast<torch::nn::Module&>(*patch_net) : *whole_image_net;
   if (config.patch_norm == "frozen")
-    for (const auto& m : similarity_net.modules(/*include_self=*/false))
+    for (const auto& m : similarity_network().modules(/*include_self=*/false))
       if (m->as<torch::nn::BatchNorm2d>()) m->eval();
   if (config.use_patch_net) patch_net->per_sample_statistics = config.patch_norm == "sample";
 }
@@ -58,19 +61,10 @@ OffsetDistribution RallNetImpl::forward(const torch::Tensor& scan, const torch::
   return distribution_from_differences(similarity(difference_tensor(scan, map)), grid);
 }
 
-namespace {
-
-torch::nn::Module& similarity_module(RallNet& net) {
-  if (net->config.use_patch_net) return *net->patch_net;
-  return *net->whole_image_net;
-}
-
-}  // namespace
-
 void save_model(const std::filesystem::path& path, RallNet& net) {
   SafetensorsFile file;
   store_module_state(*net->embedding, file, "");
-  store_module_state(similarity_module(net), file, "patch_net.");
+  store_module_state(net->similarity_network(), file, "patch_net.");
   file.metadata["config"] = to_json(net->config).dump();
   file.metadata["format"] = "rall-cpp model: official embedding names + patch_net.*";
   write_safetensors(path, file);
@@ -84,7 +78,7 @@ RallNet load_model(const std::filesystem::path& path, const std::optional<ModelC
   }
   RallNet net(config);
   load_module_state(*net->embedding, file, path.string(), "", {"patch_net."});
-  load_module_state(similarity_module(net), file, path.string(), "patch_net.");
+  load_module_state(net->similarity_network(), file, path.string(), "patch_net.");
   return net;
 }
 

@@ -275,12 +275,9 @@ void set_learning_rate(torch::optim::Adam& optimizer, double lr, double patch_lr
 }
 
 torch::optim::Adam make_optimizer(nn::RallNet& net, const TrainingOptions& o) {
-  torch::nn::Module& similarity = net->config.use_patch_net
-                                      ? static_cast<torch::nn::Module&>(*net->patch_net)
-                                      : *net->whole_image_net;
   std::vector<torch::optim::OptimizerParamGroup> groups;
   groups.emplace_back(net->embedding->parameters());
-  groups.emplace_back(similarity.parameters());
+  groups.emplace_back(net->similarity_network().parameters());
   torch::optim::Adam optimizer(groups, torch::optim::AdamOptions(o.learning_rate));
   set_learning_rate(optimizer, o.learning_rate, o.patch_lr_scale);
   return optimizer;

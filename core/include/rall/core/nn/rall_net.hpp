@@ -25,6 +25,8 @@ struct RallNetImpl : torch::nn::Module {
   OffsetDistribution forward(const torch::Tensor& scan, const torch::Tensor& map);
   torch::Tensor difference_tensor(const torch::Tensor& scan, const torch::Tensor& map);
   torch::Tensor similarity(const torch::Tensor& difference_tensor);  // (N, n) differences
+  // The patch network, or the whole-image network of the ablation without patches.
+  torch::nn::Module& similarity_network();
   // train(on), with the similarity network's batch norm as config.patch_norm asks.
   void set_training(bool on);
 
