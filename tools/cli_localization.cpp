@@ -38,6 +38,12 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
       ->add_option("--patch-lr-scale", ta->patch_lr_scale,
                    "The patch network's learning rate relative to --lr")
       ->capture_default_str();
+  train
+      ->add_option("--max-grad-norm", ta->max_grad_norm,
+                   "Clip the gradient's global L2 norm to this before each step (0: off)")
+      ->capture_default_str();
+  train->add_flag("--l3-detach-covariance", ta->l3_detach_covariance,
+                  "Stage l3: no gradient through the update's covariance Σ_o (as the release)");
   train->add_option("--seed", ta->seed, "Seed of the samples")->capture_default_str();
   train->add_option("--validate-every", ta->validate_every, "Steps")->capture_default_str();
   train->add_option("--checkpoint-every", ta->checkpoint_every, "Steps")->capture_default_str();
@@ -84,7 +90,7 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
       ->capture_default_str();
   track->add_option("--odom-sigma-deg", tr->odom_sigma_deg, "Sigma_m per step, heading [deg]")
       ->capture_default_str();
-  track->add_flag("--quiet", tr->quiet, "No progress line");
+  track->add_flag("--quiet", tr->quiet, "Progress as a log line per 100 frames, not a live line");
   track->add_flag("--no-recovery", tr->no_recovery,
                   "Kalman filter: never re-localize with the large-offset search");
   track

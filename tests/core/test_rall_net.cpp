@@ -7,6 +7,7 @@
 
 #include "rall/core/nn/rall_net.hpp"
 #include "rall/core/nn/weights.hpp"
+#include "rall/core/tracking/measurement_model.hpp"
 #include "shared_data.hpp"
 
 using namespace rall::core;
@@ -109,6 +110,48 @@ TEST(RallNet, ModelFilesRoundTripWithConfigAndBatchNormBuffers) {
   loaded->eval();
   const OffsetDistribution after = loaded->forward(scan, map);
   EXPECT_TRUE(torch::allclose(before.log_volume, after.log_volume, 1e-5, 1e-6));
+}
+
+// One (1, H, W) image of a batch as CV_32F.
+cv::Mat image_of(const torch::Tensor& t) {
+  const torch::Tensor c = t.squeeze(0).contiguous();
+  return cv::Mat(static_cast<int>(c.size(0)), static_cast<int>(c.size(1)), CV_32F,
+                 c.data_ptr<float>())
+      .clone();
+}
+
+// The tracker's measurement of one scan against several crops (the search embeds the scan
+// once) gives what the network gives on each pair.
+TEST(NetworkMeasurement, MeasureCropsMatchesTheNetworkOnEachCrop) {
+  const ModelConfig config = tiny_config();
+  RallNet net(config);
+  const auto [scans, maps] = fixed_batch(3, config.image_px);
+  net->train();
+  net->forward(scans, maps);
+  net->eval();
+  const auto path = std::filesystem::temp_directory_path() / "rall_test_measure_crops.safetensors";
+  save_model(path, net);
+  const auto model = make_network_measurement(path, std::nullopt, 1);
+  const cv::Mat scan = image_of(scans[0]);
+  const std::vector<cv::Mat> crops = {image_of(maps[0]), image_of(maps[1]), image_of(maps[2])};
+  const std::vector<Pose2> at = {{0, 0, 0}, {1, 2, 0.1}, {-3, 4, -0.2}};
+  const auto measured = model->measure_crops(scan, crops, at, true);
+  ASSERT_EQ(measured.size(), 3u);
+  torch::NoGradGuard no_grad;
+  for (int i = 0; i < 3; ++i) {
+    const OffsetDistribution d = net->forward(scans.slice(0, 0, 1), maps.slice(0, i, i + 1));
+    EXPECT_NEAR(measured[i].mean.x, d.mean[0][0].item<double>(), 1e-5) << "crop " << i;
+    EXPECT_NEAR(measured[i].mean.y, d.mean[0][1].item<double>(), 1e-5) << "crop " << i;
+    EXPECT_NEAR(measured[i].mean.theta, d.mean[0][2].item<double>(), 1e-6) << "crop " << i;
+    EXPECT_NEAR(measured[i].variance.x(), d.variance[0][0].item<double>(), 1e-5) << "crop " << i;
+    EXPECT_EQ(measured[i].volume.at.x, at[i].x);
+    EXPECT_GT(measured[i].embedding_distance, 0.0);
+  }
+  // The first crop matches the scan by construction (a one-pixel shift); the others do not.
+  EXPECT_LT(measured[0].embedding_distance, measured[1].embedding_distance);
+  EXPECT_NE(measured[1].mean.x, measured[2].mean.x);
+  const std::string wrong = error_of([&] { model->measure_crops(scan, crops, {at[0]}, false); });
+  EXPECT_NE(wrong.find("3 crops but 1 poses"), std::string::npos) << wrong;
 }
 
 TEST(RallNet, DistributionIsNormalisedWithMeanAndVarianceOnTheGrid) {

@@ -64,6 +64,7 @@ json make_report(const RunSpec& spec) {
                    {"filter", 1.0},
                    {"total", 406.0}}},
                  {"provenance", {{"commit", "abc"}, {"radar_source", spec.radar_source}}}};
+  if (spec.filter != "ro") report["method"]["threads"] = 1;  // RO: a report from before threads
   if (spec.filter == "kf") report["nees"] = {{"frames", 1000}, {"mean", 3.1}, {"median", 2.5}};
   if (spec.filter == "ro")
     report["timing_ms_per_frame"] = {
@@ -211,11 +212,14 @@ TEST_F(TrackingTable, MarkdownHasTheNoteThePaperBesideAndTheOrdering) {
   EXPECT_NE(md.find("- dcc-sim-02: does not hold: RaLL(F_L1+L2) 120.00 ≥ Our RO 100.00"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("| Paper: RaLL (Nvidia Titan X GPU) | – | – | 92.78 | – | 28.90 | 122.19 | "
+  EXPECT_NE(md.find("| Paper: RaLL (Nvidia Titan X GPU) | – | – | – | 92.78 | – | 28.90 | 122.19 | "
                     "243.87 | 4.11 |"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("| Our RO | 2 | 2000 | 4.00 | – | 0.00 | 0.00 | 4.00 | 250.00 |"),
+  EXPECT_NE(md.find("| Our RO | 2 | 2000 | ? | 4.00 | – | 0.00 | 0.00 | 4.00 | 250.00 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| RaLL(F_L1+L2) | 2 | 2000 | 1 | 3.00 | 2.00 | 400.00 | 1.00 | 406.00 |"),
             std::string::npos)
       << md;
 }

@@ -129,17 +129,20 @@ int run_track(const TrackArgs& args) {
     record.covariances.push_back(r.covariance);
     record.gt.push_back(inputs.gt().at(i));
     record.timings.push_back(timing);
-    if (!args.quiet && ((i - first + 1) % 10 == 0 || i + 1 == end)) {
+    const int done = i - first + 1;
+    if (done % (args.quiet ? 100 : 10) == 0 || i + 1 == end) {
       const double s = ms_since(run_start) / 1000.0;
       const double err = std::hypot(record.estimates.back().x - record.gt.back().x,
                                     record.estimates.back().y - record.gt.back().y);
-      const double rate = (i - first + 1) / std::max(s, 1e-9);
+      const double rate = done / std::max(s, 1e-9);
+      // --quiet: a line per 100 frames for a log file instead of a live line.
       std::fprintf(stderr,
-                   "\rtrack %s/%s: frame %d/%d  %.2f frames/s  error %.2f m  recoveries %zu  "
-                   "ETA %.0f s  ",
-                   args.filter.c_str(), measuring ? args.measurement.c_str() : "-", i - first + 1,
-                   end - first, rate, err, record.recoveries.size(),
-                   (end - i - 1) / std::max(rate, 1e-9));
+                   "%strack %s/%s: frame %d/%d  %.2f frames/s  error %.2f m  recoveries %zu  "
+                   "ETA %.0f s  %s",
+                   args.quiet ? "" : "\r", args.filter.c_str(),
+                   measuring ? args.measurement.c_str() : "-", done, end - first, rate, err,
+                   record.recoveries.size(), (end - i - 1) / std::max(rate, 1e-9),
+                   args.quiet ? "\n" : "");
     }
   }
   if (!args.quiet) std::fprintf(stderr, "\n");
@@ -151,6 +154,7 @@ int run_track(const TrackArgs& args) {
   method.label = method_label(args.filter, args.measurement, method.training);
   method.odometry = args.odometry;
   method.particles = args.filter == "mcl" ? args.particles : 0;
+  method.threads = args.threads;
   method.odom_sigma_m = args.odom_sigma_m;
   method.odom_sigma_deg = args.odom_sigma_deg;
   method.weights = measuring && args.measurement == "net" ? args.weights : "";

@@ -39,6 +39,7 @@ struct TrackRecord {
 struct TrackMethod {
   std::string filter, measurement, training, label, odometry, weights;
   int particles = 0;
+  int threads = 0;  // torch threads of the measurement
   bool recovery = false;
   double odom_sigma_m = 0, odom_sigma_deg = 0;
 };

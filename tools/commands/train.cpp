@@ -91,6 +91,8 @@ int run_train(const TrainArgs& args) {
   o.batch = args.batch;
   o.learning_rate = args.lr;
   o.patch_lr_scale = args.patch_lr_scale;
+  o.max_grad_norm = args.max_grad_norm;
+  o.l3_covariance_gradient = !args.l3_detach_covariance;
   o.seed = args.seed;
   o.threads = args.threads;
   o.validate_every = args.validate_every;

@@ -33,8 +33,11 @@ torch::Tensor RallNetImpl::difference_tensor(const torch::Tensor& scan, const to
                                 std::string(c10::str(scan.sizes())) + " and map " +
                                 std::string(c10::str(map.sizes())));
   }
-  const torch::Tensor scan_feature = embedding->embed_scan(scan);
-  const torch::Tensor map_feature = embedding->embed_map(map);
+  return difference_of_features(embedding->embed_scan(scan), embedding->embed_map(map));
+}
+
+torch::Tensor RallNetImpl::difference_of_features(const torch::Tensor& scan_feature,
+                                                  const torch::Tensor& map_feature) {
   return difference(scan_feature, map_feature, grid, config.res_m_per_px, config.sampling,
                     fast_cost_volume);
 }

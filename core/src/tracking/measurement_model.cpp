@@ -41,19 +41,38 @@ OffsetMeasurement to_measurement(const nn::OffsetDistribution& d,
   return m;
 }
 
+void check_crops(const std::vector<cv::Mat>& crops, const std::vector<Pose2>& at) {
+  if (crops.size() != at.size())
+    throw std::invalid_argument("measurement: " + std::to_string(crops.size()) + " crops but " +
+                                std::to_string(at.size()) + " poses");
+}
+
 class NetworkMeasurement : public MeasurementModel {
  public:
   explicit NetworkMeasurement(nn::RallNet net) : net_(std::move(net)) { net_->eval(); }
   OffsetMeasurement measure(const cv::Mat& scan, const cv::Mat& map_crop, const Pose2& at,
                             bool with_embedding_distance) override {
+    return measure_crops(scan, {map_crop}, {at}, with_embedding_distance).front();
+  }
+  std::vector<OffsetMeasurement> measure_crops(const cv::Mat& scan,
+                                               const std::vector<cv::Mat>& crops,
+                                               const std::vector<Pose2>& at,
+                                               bool with_embedding_distance) override {
+    check_crops(crops, at);
     torch::NoGradGuard no_grad;
     const int s = net_->config.image_px;
-    const torch::Tensor diff = net_->difference_tensor(image_tensor(scan, s, "scan"),
-                                                       image_tensor(map_crop, s, "map crop"));
-    const nn::OffsetDistribution d =
-        nn::distribution_from_differences(net_->similarity(diff), net_->grid);
-    return to_measurement(d, with_embedding_distance ? diff.abs().mean({2, 3}) : torch::Tensor(),
-                          net_->config, at);
+    const torch::Tensor scan_feature = net_->embedding->embed_scan(image_tensor(scan, s, "scan"));
+    std::vector<OffsetMeasurement> out;
+    for (std::size_t i = 0; i < crops.size(); ++i) {
+      const torch::Tensor diff = net_->difference_of_features(
+          scan_feature, net_->embedding->embed_map(image_tensor(crops[i], s, "map crop")));
+      const nn::OffsetDistribution d =
+          nn::distribution_from_differences(net_->similarity(diff), net_->grid);
+      out.push_back(
+          to_measurement(d, with_embedding_distance ? diff.abs().mean({2, 3}) : torch::Tensor(),
+                         net_->config, at[i]));
+    }
+    return out;
   }
   const ModelConfig& config() const override { return net_->config; }
 
@@ -84,6 +103,17 @@ class MadMeasurement : public MeasurementModel {
 };
 
 }  // namespace
+
+std::vector<OffsetMeasurement> MeasurementModel::measure_crops(const cv::Mat& scan,
+                                                               const std::vector<cv::Mat>& crops,
+                                                               const std::vector<Pose2>& at,
+                                                               bool with_embedding_distance) {
+  check_crops(crops, at);
+  std::vector<OffsetMeasurement> out;
+  for (std::size_t i = 0; i < crops.size(); ++i)
+    out.push_back(measure(scan, crops[i], at[i], with_embedding_distance));
+  return out;
+}
 
 std::unique_ptr<MeasurementModel> make_network_measurement(const std::filesystem::path& weights,
                                                            const std::optional<ModelConfig>& config,

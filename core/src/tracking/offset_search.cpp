@@ -39,14 +39,20 @@ OffsetSearchResult search_offset(MeasurementModel& model, const cv::Mat& scan,
   OffsetSearchResult best;
   best.embedding_distance = std::numeric_limits<double>::infinity();
   const auto centres = subvolume_centres(model.config(), params);
+  std::vector<Pose2> at;
+  std::vector<cv::Mat> crops;
   for (const Pose2& c : centres) {
-    const Pose2 at = boxplus(prior, c);
-    const OffsetMeasurement m = model.measure(scan, crop(at), at, true);
+    at.push_back(boxplus(prior, c));
+    crops.push_back(crop(at.back()));
+  }
+  const std::vector<OffsetMeasurement> measured = model.measure_crops(scan, crops, at, true);
+  for (std::size_t i = 0; i < centres.size(); ++i) {
+    const OffsetMeasurement& m = measured[i];
     if (m.embedding_distance < best.embedding_distance) {
       best.embedding_distance = m.embedding_distance;
-      best.pose = boxplus(at, m.mean);
+      best.pose = boxplus(at[i], m.mean);
       best.variance = m.variance;
-      best.centre = c;
+      best.centre = centres[i];
     }
   }
   best.offset = boxminus(best.pose, prior);

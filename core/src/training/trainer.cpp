@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <future>
+#include <limits>
 #include <stdexcept>
 
 #include "checkpoint.hpp"
@@ -121,7 +122,7 @@ StepLosses l12_step(nn::RallNet& net, const OffsetBatch& batch) {
 }
 
 StepLosses l3_step(nn::RallNet& net, const RunBatch& runs, const TrainingData& data,
-                   double l12_weight) {
+                   const TrainingOptions& o) {
   const ModelConfig& c = net->config;
   const int64_t batch = static_cast<int64_t>(runs.start_frames.size());
   std::vector<Pose2> starts;
@@ -157,7 +158,8 @@ StepLosses l3_step(nn::RallNet& net, const RunBatch& runs, const TrainingData& d
     l12_sum = l12_sum + losses.total;
     out.l1 += losses.l1.item<double>() / c.l3_run_frames;
     out.l2 += losses.l2.item<double>() / c.l3_run_frames;
-    state = nn::kf_update(state, d.mean, torch::diag_embed(d.variance + 1e-6));
+    const torch::Tensor variance = o.l3_covariance_gradient ? d.variance : d.variance.detach();
+    state = nn::kf_update(state, d.mean, torch::diag_embed(variance + 1e-6));
     torch::Tensor gt_rows = poses_to_tensor(gts);
     estimates.push_back(state.mean);
     covariances.push_back(state.covariance);
@@ -166,7 +168,7 @@ StepLosses l3_step(nn::RallNet& net, const RunBatch& runs, const TrainingData& d
   const torch::Tensor l3 = nn::l3_loss(torch::stack(estimates), torch::stack(covariances),
                                        torch::stack(truths), c.l3_det_weight);
   out.l3 = l3.item<double>();
-  out.total = l3 + l12_weight * l12_sum / c.l3_run_frames;
+  out.total = l3 + o.l12_weight_in_l3 * l12_sum / c.l3_run_frames;
   return out;
 }
 
@@ -272,6 +274,12 @@ void set_learning_rate(torch::optim::Adam& optimizer, double lr, double patch_lr
   for (std::size_t g = 0; g < groups.size(); ++g)
     static_cast<torch::optim::AdamOptions&>(groups[g].options())
         .lr(g == 0 ? lr : lr * patch_lr_scale);
+}
+
+// The gradient's global L2 norm before clipping; max_norm 0 leaves the gradient as it is.
+double clip_gradient(nn::RallNet& net, double max_norm) {
+  const double limit = max_norm > 0 ? max_norm : std::numeric_limits<double>::infinity();
+  return torch::nn::utils::clip_grad_norm_(net->parameters(), limit);
 }
 
 torch::optim::Adam make_optimizer(nn::RallNet& net, const TrainingOptions& o) {
@@ -458,10 +466,11 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
     } else {
       const RunBatch runs = next_l3.get();
       if (step + 1 < o.steps) next_l3 = std::async(std::launch::async, prepare_l3, step + 1);
-      losses = l3_step(net, runs, data, o.l12_weight_in_l3);
+      losses = l3_step(net, runs, data, o);
     }
     optimizer.zero_grad();
     losses.total.backward();
+    const double grad_norm = clip_gradient(net, o.max_grad_norm);
     optimizer.step();
     const double loss = losses.total.item<double>();
     if (!std::isfinite(loss))
@@ -470,8 +479,11 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
     smoothed = std::isnan(smoothed) ? loss : 0.98 * smoothed + 0.02 * loss;
     const double step_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    nlohmann::json entry = {
-        {"step", step + 1}, {"loss", loss}, {"lr", learning_rate_at(o, step)}, {"step_s", step_s}};
+    nlohmann::json entry = {{"step", step + 1},
+                            {"loss", loss},
+                            {"lr", learning_rate_at(o, step)},
+                            {"step_s", step_s},
+                            {"grad_norm", grad_norm}};
     entry[o.stage == "identity" ? "scan_mse" : "l1"] = losses.l1;
     entry[o.stage == "identity" ? "map_mse" : "l2"] = losses.l2;
     if (o.stage == "l3") entry["l3"] = losses.l3;

@@ -19,6 +19,8 @@ nlohmann::json to_json(const TrainingOptions& o) {
           {"early_stop_change", o.early_stop_change},
           {"early_stop_window", o.early_stop_window},
           {"l12_weight_in_l3", o.l12_weight_in_l3},
+          {"l3_covariance_gradient", o.l3_covariance_gradient},
+          {"max_grad_norm", o.max_grad_norm},
           {"patch_init", o.patch_init},
           {"seed", o.seed},
           {"threads", o.threads}};
@@ -53,6 +55,8 @@ TrainingOptions training_options_from_json(const nlohmann::json& j, const std::s
   read("early_stop_change", o.early_stop_change);
   read("early_stop_window", o.early_stop_window);
   read("l12_weight_in_l3", o.l12_weight_in_l3);
+  read("l3_covariance_gradient", o.l3_covariance_gradient);
+  read("max_grad_norm", o.max_grad_norm);
   read("patch_init", o.patch_init);
   read("seed", o.seed);
   read("threads", o.threads);

@@ -246,6 +246,8 @@ std::optional<Run> read_run(const fs::path& folder) {
   cell["frame_range"] = report.frame_range("frame_range");
   cell["length_m"] = report.number("length_m");
   cell["timing_ms_per_frame"] = timing(report);
+  const json* threads = report.find("method.threads");
+  cell["threads"] = threads != nullptr && threads->is_number_integer() ? *threads : json(nullptr);
   cell["radar_source"] = run.radar_source;
   cell["run"] = folder.filename().string();
   return run;
@@ -537,11 +539,13 @@ void write_ordering(std::ostream& md, const json& table) {
 // "inputs" (scan to cartesian, map crop) is optional: not every report times it apart.
 const std::vector<std::string> kModules = {"odometry", "inputs", "measurement", "filter", "total"};
 
-// "| runs | frames | odometry | inputs | measurement | filter | total | Hz" of one column:
-// frame-weighted means over the runs that time each module.
+// "| runs | frames | threads | odometry | inputs | measurement | filter | total | Hz" of one
+// column: frame-weighted means over the runs that time each module; the runs' thread counts
+// ("?" for a report that predates them).
 std::string timing_cells(const json& table, const std::string& column) {
   std::size_t runs = 0;
   double frames = 0.0;
+  std::set<std::string> threads;
   std::vector<double> sums(kModules.size(), 0.0), weights(kModules.size(), 0.0);
   for (const auto& row : table.at("rows")) {
     if (!row.contains(column)) continue;
@@ -555,8 +559,13 @@ std::string timing_cells(const json& table, const std::string& column) {
     }
     frames += weight;
     ++runs;
+    const json& t = cell.value("threads", json(nullptr));
+    threads.insert(t.is_number_integer() ? std::to_string(t.get<int>()) : "?");
   }
-  std::string out = " | " + std::to_string(runs) + " | " + fixed(frames, 0);
+  std::string thread_text;
+  for (const std::string& t : threads) thread_text += (thread_text.empty() ? "" : ", ") + t;
+  std::string out = " | " + std::to_string(runs) + " | " + fixed(frames, 0) + " | " +
+                    (thread_text.empty() ? "–" : thread_text);
   for (std::size_t m = 0; m < kModules.size(); ++m) {
     out += " | " + (weights[m] > 0.0 ? fixed(sums[m] / weights[m]) : std::string("–"));
   }
@@ -568,7 +577,7 @@ std::string paper_timing_row(const json& paper_values) {
   const json& timing = lookup(paper_values, {"timing"});
   if (!timing.is_object()) return "";
   const json& modules = lookup(timing, {"modules"});
-  std::string out = "| Paper: RaLL (" + timing.value("device", std::string("?")) + ") | – | –";
+  std::string out = "| Paper: RaLL (" + timing.value("device", std::string("?")) + ") | – | – | –";
   // "": the paper does not time the inputs apart.
   for (const char* key : {"our_ro_ms", "", "measurement_model_ms", "kf_ms", "total_ms"}) {
     out += " | " + number_text(lookup(modules, {key}), "–");
@@ -584,8 +593,9 @@ std::string paper_timing_row(const json& paper_values) {
 
 void write_timing(std::ostream& md, const json& table, const json& paper_values) {
   md << "## Timing (ms per frame)\n\n"
-     << "| Method | Runs | Frames | Odometry | Inputs | Measurement | Filter | Total | Hz |\n"
-     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+     << "| Method | Runs | Frames | Threads | Odometry | Inputs | Measurement | Filter | Total | "
+        "Hz |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& column : table.at("columns").get<std::vector<std::string>>()) {
     md << "| " << column << timing_cells(table, column) << " |\n";
   }

@@ -24,6 +24,10 @@ struct RallNetImpl : torch::nn::Module {
   // scan, map: (N, 1, H, W) in [0, 1], H = W = config.image_px. Map crop at the prior pose.
   OffsetDistribution forward(const torch::Tensor& scan, const torch::Tensor& map);
   torch::Tensor difference_tensor(const torch::Tensor& scan, const torch::Tensor& map);
+  // The same from embeddings already computed (the large-offset search embeds one scan once
+  // for all its sub-volumes).
+  torch::Tensor difference_of_features(const torch::Tensor& scan_feature,
+                                       const torch::Tensor& map_feature);
   torch::Tensor similarity(const torch::Tensor& difference_tensor);  // (N, n) differences
   // The patch network, or the whole-image network of the ablation without patches.
   torch::nn::Module& similarity_network();

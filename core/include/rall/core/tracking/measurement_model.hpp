@@ -39,6 +39,12 @@ class MeasurementModel {
   // that tracking does not need); otherwise it is 0.
   virtual OffsetMeasurement measure(const cv::Mat& scan, const cv::Mat& map_crop, const Pose2& at,
                                     bool with_embedding_distance = false) = 0;
+  // One scan against several crops, crops[i] taken at at[i] (the large-offset search's
+  // sub-volumes); the network embeds the scan once. The default calls measure() per crop.
+  virtual std::vector<OffsetMeasurement> measure_crops(const cv::Mat& scan,
+                                                       const std::vector<cv::Mat>& crops,
+                                                       const std::vector<Pose2>& at,
+                                                       bool with_embedding_distance);
   virtual const ModelConfig& config() const = 0;
 };
 

@@ -37,7 +37,7 @@ struct TrainingOptions {
   int batch = 1;
   double learning_rate = 1e-4;
   double patch_lr_scale = 0.01;  // the similarity network's rate relative to the embeddings'
-  double lr_decay = 0.5;        // the rate is multiplied by this every lr_decay_every steps
+  double lr_decay = 0.5;         // the rate is multiplied by this every lr_decay_every steps
   int64_t lr_decay_every = 8000;
   int64_t checkpoint_every = 100;
   int64_t validate_every = 500;
@@ -47,6 +47,11 @@ struct TrainingOptions {
   double early_stop_change = 0.05;
   int64_t early_stop_window = 2000;
   double l12_weight_in_l3 = 1.0;  // stage l3: weight of the per-update L1 + L2 next to L3
+  // Stage l3: whether L3's gradient reaches the network through the update's covariance Σ_o
+  // (the marginals' variances) as well as through its mean. The release stops it there.
+  bool l3_covariance_gradient = true;
+  // The gradient's global L2 norm is clipped to this before each step (0: no clipping).
+  double max_grad_norm = 0.0;
   // How a patch network that does not come from the init weights starts: "random" (LibTorch's
   // default) or "mismatch" (PatchNetImpl::init_as_mismatch_detector; needs patch_norm frozen).
   std::string patch_init = "mismatch";
