@@ -5,6 +5,7 @@
 
 #include "cli_registry.hpp"
 #include "commands/commands.hpp"
+#include "rall/core/allocator_tuning.hpp"
 #include "rall/metrics/input_error.hpp"
 #include "rall/tools/provenance.hpp"
 #include "rall/tools/tracking_table.hpp"
@@ -12,6 +13,7 @@
 int main(int argc, char** argv) {
   using namespace rall::tools;
   namespace fs = std::filesystem;
+  rall::core::keep_freed_memory_for_reuse();
   set_command_line(argc, argv);
   CLI::App app{"rall: radar localization on lidar maps, evaluation and benchmark harness"};
   app.require_subcommand(1);
