@@ -4,16 +4,13 @@
 // the 2 m (and 3 m, 4 m) grid steps are whole pixels at every size. Bytes = D written. The
 // reference's sampling grid is cached, as in a tracking loop.
 //
-// Freed blocks stay in the heap (M_MMAP_MAX = 0) while these run: glibc otherwise unmaps
-// every block over 32 MB on free, and on this VM the next call's first touch of D costs
-// ~5 ms per MB in page faults, about 100x the writes themselves, in both paths. Set
-// RALL_BENCH_DEFAULT_MALLOC=1 to measure with the default allocator.
+// bench_main keeps freed memory in the heap (rall/core/allocator_tuning.hpp): with glibc's
+// defaults every block over 32 MB is unmapped on free, and the next call's first touch of D
+// costs ~5 ms per MB in page faults, about 100x the writes themselves, in both paths.
 #include <benchmark/benchmark.h>
-#include <malloc.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <vector>
 
 #include "rall/core/nn/cost_volume.hpp"
@@ -23,19 +20,7 @@ namespace {
 using rall::core::Sampling;
 namespace cvol = rall::core::nn;
 
-void keep_freed_memory() {
-  static const bool done = [] {
-    if (std::getenv("RALL_BENCH_DEFAULT_MALLOC") == nullptr) {
-      mallopt(M_MMAP_MAX, 0);
-      mallopt(M_TRIM_THRESHOLD, 1 << 30);
-    }
-    return true;
-  }();
-  (void)done;
-}
-
 void run_difference(benchmark::State& state, bool fast) {
-  keep_freed_memory();
   const int64_t size = state.range(0);
   const int steps = static_cast<int>(std::lround(std::cbrt(static_cast<double>(state.range(1)))));
   torch::set_num_threads(static_cast<int>(state.range(2)));
