@@ -231,6 +231,10 @@ TEST_F(TrackingTable, OrderingThatBreaksInTheMiddleDoesNotHold) {
             std::string::npos)
       << md;
   EXPECT_EQ(md.find("| Paper |"), std::string::npos);  // no paper values, no paper columns
+
+  write({"c_rall_oxford", "oxford-sim-02", "kf", "net", "l12", 1.2004});  // 1.20 at 2 decimals
+  const std::string close = render_tracking_markdown(build_tracking_table(runs_), nullptr);
+  EXPECT_NE(close.find("RaLL(F_L1+L2) 1.2004 > MCL(F_L1+L2) 1.2000"), std::string::npos) << close;
 }
 
 TEST_F(TrackingTable, RealRadarHasNoSimulatedNoteAndMixedSaysWhich) {

@@ -520,7 +520,10 @@ std::string ordering_verdict(const json& row) {
     values += (strict ? " < " : " ≤ ") + upper + " " + fixed(b);
     if (strict ? !(a < b) : !(a <= b)) {
       const char* op = std::isnan(a) || std::isnan(b) ? " vs " : strict ? " ≥ " : " > ";
-      broken.push_back(lower + " " + fixed(a) + op + upper + " " + fixed(b));
+      // Enough decimals to show the difference (0.329 > 0.328, not 0.33 > 0.33).
+      int decimals = 2;
+      while (decimals < 6 && fixed(a, decimals) == fixed(b, decimals)) ++decimals;
+      broken.push_back(lower + " " + fixed(a, decimals) + op + upper + " " + fixed(b, decimals));
     }
   }
   return broken.empty() ? "holds (" + values + ")" : "does not hold: " + join(broken, "; ");
