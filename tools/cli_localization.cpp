@@ -44,6 +44,12 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
       ->capture_default_str();
   train->add_flag("--l3-detach-covariance", ta->l3_detach_covariance,
                   "Stage l3: no gradient through the update's covariance Σ_o (as the release)");
+  train
+      ->add_option("--l3-form", ta->l3_form,
+                   "Stage l3 loss: det (the paper's, beta det Sigma) | nll (Mahalanobis + log det "
+                   "Sigma)")
+      ->check(CLI::IsMember({"det", "nll"}))
+      ->capture_default_str();
   train->add_option("--seed", ta->seed, "Seed of the samples")->capture_default_str();
   train->add_option("--validate-every", ta->validate_every, "Steps")->capture_default_str();
   train->add_option("--checkpoint-every", ta->checkpoint_every, "Steps")->capture_default_str();

@@ -139,4 +139,24 @@ TEST(KalmanFilter, ShapeErrorsNameTheTensor) {
   }
 }
 
+// One step, one sample: the error e against Σ = c * diag(e²), so e^T Σ^-1 e = 3 / c.
+double l3_at_scale(double c, nn::L3Form form) {
+  const torch::Tensor e = torch::tensor({0.3, -0.2, 0.01}, torch::kFloat64);
+  const torch::Tensor cov = torch::diag(c * e * e).reshape({1, 1, 3, 3});
+  const torch::Tensor truth = torch::zeros({1, 1, 3}, torch::kFloat64);
+  return nn::l3_loss(e.reshape({1, 1, 3}), cov, truth, 10.0, form).item<double>();
+}
+
+TEST(L3Loss, NllFormIsMahalanobisPlusLogDetAndBestWhereTheCovarianceFitsTheError) {
+  const double log_det = std::log(0.09 * 0.04 * 1e-4);
+  EXPECT_NEAR(l3_at_scale(1.0, nn::L3Form::nll), 3.0 + log_det, 1e-9);
+  EXPECT_NEAR(l3_at_scale(2.0, nn::L3Form::det), 1.5 + 10.0 * 8.0 * 0.09 * 0.04 * 1e-4, 1e-9);
+  EXPECT_LT(l3_at_scale(1.0, nn::L3Form::nll), l3_at_scale(0.8, nn::L3Form::nll));
+  EXPECT_LT(l3_at_scale(1.0, nn::L3Form::nll), l3_at_scale(1.25, nn::L3Form::nll));
+  // The paper's form with beta = 10 still falls as the covariance grows past the error.
+  EXPECT_LT(l3_at_scale(4.0, nn::L3Form::det), l3_at_scale(1.0, nn::L3Form::det));
+  EXPECT_THROW(nn::l3_form_from_name("logdet"), std::invalid_argument);
+  EXPECT_EQ(nn::l3_form_from_name("nll"), nn::L3Form::nll);
+}
+
 }  // namespace

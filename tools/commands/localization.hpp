@@ -15,6 +15,7 @@ struct TrainArgs {
   double lr = 1e-4, patch_lr_scale = 0.01;
   double max_grad_norm = 0.0;
   bool l3_detach_covariance = false;
+  std::string l3_form = "det";
   unsigned long long seed = 1;
   long long validate_every = 500, checkpoint_every = 100;
   int validation_samples = 48;

@@ -93,6 +93,7 @@ int run_train(const TrainArgs& args) {
   o.patch_lr_scale = args.patch_lr_scale;
   o.max_grad_norm = args.max_grad_norm;
   o.l3_covariance_gradient = !args.l3_detach_covariance;
+  o.l3_form = args.l3_form;
   o.seed = args.seed;
   o.threads = args.threads;
   o.validate_every = args.validate_every;

@@ -104,7 +104,7 @@ KalmanState kf_update(const KalmanState& predicted, const torch::Tensor& offset,
 }
 
 torch::Tensor l3_loss(const torch::Tensor& estimates, const torch::Tensor& covariances,
-                      const torch::Tensor& truth, double det_weight) {
+                      const torch::Tensor& truth, double det_weight, L3Form form) {
   if (estimates.dim() != 3 || estimates.size(2) != 3 || truth.sizes() != estimates.sizes() ||
       covariances.dim() != 4 || covariances.size(0) != estimates.size(0) ||
       covariances.size(1) != estimates.size(1) || covariances.size(2) != 3 ||
@@ -116,7 +116,15 @@ torch::Tensor l3_loss(const torch::Tensor& estimates, const torch::Tensor& covar
   const torch::Tensor e = wrap_theta(estimates - truth);
   const torch::Tensor solved = torch::linalg_solve(covariances, e.unsqueeze(3)).squeeze(3);
   const torch::Tensor mahalanobis = (e * solved).sum(2);
+  if (form == L3Form::nll)
+    return (mahalanobis + std::get<1>(torch::linalg_slogdet(covariances))).mean();
   return (mahalanobis + det_weight * torch::linalg_det(covariances)).mean();
+}
+
+L3Form l3_form_from_name(const std::string& name) {
+  if (name == "det") return L3Form::det;
+  if (name == "nll") return L3Form::nll;
+  throw std::invalid_argument("L3 form must be det or nll, got '" + name + "'");
 }
 
 torch::Tensor diagonal_covariance(double sigma_xy_m, double sigma_theta_rad, torch::Dtype dtype) {

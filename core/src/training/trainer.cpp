@@ -165,8 +165,9 @@ StepLosses l3_step(nn::RallNet& net, const RunBatch& runs, const TrainingData& d
     covariances.push_back(state.covariance);
     truths.push_back(gt_rows);
   }
-  const torch::Tensor l3 = nn::l3_loss(torch::stack(estimates), torch::stack(covariances),
-                                       torch::stack(truths), c.l3_det_weight);
+  const torch::Tensor l3 =
+      nn::l3_loss(torch::stack(estimates), torch::stack(covariances), torch::stack(truths),
+                  c.l3_det_weight, nn::l3_form_from_name(o.l3_form));
   out.l3 = l3.item<double>();
   out.total = l3 + o.l12_weight_in_l3 * l12_sum / c.l3_run_frames;
   return out;
@@ -293,6 +294,7 @@ torch::optim::Adam make_optimizer(nn::RallNet& net, const TrainingOptions& o) {
 
 void check_inputs(const ModelConfig& config, const TrainingOptions& o, const TrainingData& data) {
   validate(config);
+  nn::l3_form_from_name(o.l3_form);  // a bad name fails before any work
   if (o.stage != "l12" && o.stage != "l3" && o.stage != "identity")
     throw std::invalid_argument("training stage must be identity, l12 or l3, got '" + o.stage +
                                 "'");

@@ -20,6 +20,7 @@ nlohmann::json to_json(const TrainingOptions& o) {
           {"early_stop_window", o.early_stop_window},
           {"l12_weight_in_l3", o.l12_weight_in_l3},
           {"l3_covariance_gradient", o.l3_covariance_gradient},
+          {"l3_form", o.l3_form},
           {"max_grad_norm", o.max_grad_norm},
           {"patch_init", o.patch_init},
           {"seed", o.seed},
@@ -56,6 +57,7 @@ TrainingOptions training_options_from_json(const nlohmann::json& j, const std::s
   read("early_stop_window", o.early_stop_window);
   read("l12_weight_in_l3", o.l12_weight_in_l3);
   read("l3_covariance_gradient", o.l3_covariance_gradient);
+  read("l3_form", o.l3_form);
   read("max_grad_norm", o.max_grad_norm);
   read("patch_init", o.patch_init);
   read("seed", o.seed);

@@ -34,8 +34,15 @@ KalmanState kf_update(const KalmanState& predicted, const torch::Tensor& offset,
                       const torch::Tensor& offset_covariance);
 
 // estimates: (k, B, 3), covariances: (k, B, 3, 3), truth: (k, B, 3). Mean over steps and batch.
+//   L3Form::det (the paper's L3): e^T Σ^-1 e + det_weight * det(Σ);
+//   L3Form::nll (the Gaussian negative log-likelihood the paper derives L3 from, times 2,
+//                without the constant): e^T Σ^-1 e + log det(Σ); det_weight is not used.
+// In SI units det(Σ) of a localised filter is ~1e-6, so the det form barely resists a growing
+// Σ; the nll form is minimised where Σ matches the errors (NEES = 3).
+enum class L3Form { det, nll };
 torch::Tensor l3_loss(const torch::Tensor& estimates, const torch::Tensor& covariances,
-                      const torch::Tensor& truth, double det_weight);
+                      const torch::Tensor& truth, double det_weight, L3Form form = L3Form::det);
+L3Form l3_form_from_name(const std::string& name);  // "det" | "nll"; throws on anything else
 
 // diag(sx², sy², sθ²) as a (3, 3) tensor of the given dtype.
 torch::Tensor diagonal_covariance(double sigma_xy_m, double sigma_theta_rad,

@@ -50,6 +50,9 @@ struct TrainingOptions {
   // Stage l3: whether L3's gradient reaches the network through the update's covariance Σ_o
   // (the marginals' variances) as well as through its mean. The release stops it there.
   bool l3_covariance_gradient = true;
+  // Stage l3: "det" (the paper's L3, with config.l3_det_weight) | "nll" (Mahalanobis + log det;
+  // see nn::l3_loss).
+  std::string l3_form = "det";
   // The gradient's global L2 norm is clipped to this before each step (0: no clipping).
   double max_grad_norm = 0.0;
   // How a patch network that does not come from the init weights starts: "random" (LibTorch's
