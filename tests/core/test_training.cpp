@@ -103,6 +103,30 @@ TEST(ModelInputs, AreaDownsampleAveragesBlocks) {
   EXPECT_EQ(supersampling_factor(0.25, 0.25), 1);
 }
 
+TEST(TrainingOptions, RoundTripDefaultMissingKeysAndRefuseUnknownOnes) {
+  training::TrainingOptions o;
+  o.stage = "l3";
+  o.l3_form = "nll";
+  o.l3_covariance_gradient = false;
+  o.max_grad_norm = 2.5;
+  const auto back = training::training_options_from_json(training::to_json(o), "t.json");
+  EXPECT_EQ(training::to_json(back), training::to_json(o));
+  // A record from before these options: the defaults.
+  const auto old = training::training_options_from_json({{"stage", "l3"}}, "old.json");
+  EXPECT_EQ(old.l3_form, "det");
+  EXPECT_TRUE(old.l3_covariance_gradient);
+  EXPECT_EQ(old.max_grad_norm, 0.0);
+  try {
+    training::training_options_from_json({{"l3_from", "nll"}}, "typo.json");
+    FAIL() << "an unknown key was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("typo.json: unknown key 'l3_from'"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(training::training_options_from_json({{"max_grad_norm", "big"}}, "t.json"),
+               std::invalid_argument);
+}
+
 TEST(Trainer, ResumedRunRepeatsTheUninterruptedLosses) {
   const SyntheticMap m;
   const ModelConfig c = small_config();
@@ -138,13 +162,34 @@ TEST(Trainer, StageL3RunsThroughTheFilter) {
   const fs::path out = fresh_dir("rall_trainer_l3");
   auto o = few_steps(2);
   o.stage = "l3";
-  training::train(c, o, data, {out, "", true, false, true});
-  std::ifstream in(out / "log.jsonl");
-  std::string line, last;
-  while (std::getline(in, line)) last = line;
-  const auto j = nlohmann::json::parse(last);
-  ASSERT_TRUE(j.contains("l3"));
-  EXPECT_TRUE(std::isfinite(j["l3"].get<double>()));
+  auto run = [&](const std::string& name, const training::TrainingOptions& options) {
+    training::train(c, options, data, {out / name, "", true, false, true});
+    std::vector<nlohmann::json> steps;
+    std::ifstream in(out / name / "log.jsonl");
+    std::string line;
+    while (std::getline(in, line)) {
+      const auto j = nlohmann::json::parse(line);
+      if (j.contains("loss")) steps.push_back(j);
+    }
+    return steps;
+  };
+  const auto through = run("through", o);
+  ASSERT_EQ(through.size(), 2u);
+  ASSERT_TRUE(through[1].contains("l3"));
+  EXPECT_TRUE(std::isfinite(through[1]["l3"].get<double>()));
+  EXPECT_GT(through[0]["grad_norm"].get<double>(), 0.0);
+  // Detaching Σ_o leaves the first forward pass alone but changes the gradient, so the second.
+  auto detached_options = o;
+  detached_options.l3_covariance_gradient = false;
+  const auto detached = run("detached", detached_options);
+  EXPECT_DOUBLE_EQ(detached[0]["loss"].get<double>(), through[0]["loss"].get<double>());
+  EXPECT_GT(std::abs(detached[1]["loss"].get<double>() - through[1]["loss"].get<double>()), 1e-9);
+  // The nll form: log det of an updated covariance (below P0 = I) is negative, β det positive.
+  auto nll_options = o;
+  nll_options.l3_form = "nll";
+  const auto nll = run("nll", nll_options);
+  EXPECT_LT(nll[0]["l3"].get<double>(), through[0]["l3"].get<double>());
+  EXPECT_DOUBLE_EQ(nll[0]["l1"].get<double>(), through[0]["l1"].get<double>());
 }
 
 nlohmann::json logged_entry(const fs::path& log, int64_t step) {
