@@ -202,6 +202,28 @@ nlohmann::json logged_entry(const fs::path& log, int64_t step) {
   return {};
 }
 
+// A rate far too high makes every step worse than the start: best.safetensors must then be the
+// starting model, step 0.
+TEST(Trainer, BestModelIncludesTheStartingModel) {
+  const SyntheticMap m;
+  const ModelConfig c = small_config();
+  const auto data = synthetic_data(m, c);
+  const fs::path out = fresh_dir("rall_trainer_best");
+  auto o = few_steps(2);
+  o.learning_rate = 10.0;  // Adam moves each weight by about this: the network is wrecked
+  o.patch_lr_scale = 1.0;
+  const training::TrainingResult r = training::train(c, o, data, {out, "", true, false, true});
+  const auto start = logged_entry(out / "log.jsonl", 0), end = logged_entry(out / "log.jsonl", 2);
+  ASSERT_TRUE(start.contains("val_error"));
+  ASSERT_TRUE(end.contains("val_error"));
+  const bool start_is_best = start["val_error"].get<double>() <= end["val_error"].get<double>();
+  EXPECT_TRUE(start_is_best) << "the fixture no longer makes step 2 worse; raise the rate";
+  EXPECT_EQ(r.best_step, start_is_best ? 0 : 2);
+  EXPECT_DOUBLE_EQ(r.best_validation_error,
+                   std::min(start["val_error"].get<double>(), end["val_error"].get<double>()));
+  EXPECT_TRUE(fs::exists(out / "best.safetensors"));
+}
+
 TEST(Trainer, IdentityStageLowersTheReconstructionError) {
   const SyntheticMap m;
   const ModelConfig c = small_config();

@@ -441,9 +441,18 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
       calibrate_mismatch_temperature(net, calibration);
     }
   }
+  // best.safetensors is the best model validated, the starting one included (a warm start can
+  // be better than every step after it).
+  auto keep_if_best = [&](const Validation& v) {
+    if (v.error >= state.best_validation_error) return;
+    state.best_validation_error = v.error;
+    state.best_step = state.step;
+    nn::save_model(run.out_dir / "best.safetensors", net);
+  };
   if (first_step == 0) {
     const Validation v = validate();
     state.validation_history.push_back({{"step", 0}, {"error", v.error}});
+    keep_if_best(v);
     nlohmann::json entry = v.fields;
     entry["step"] = 0;
     log << entry.dump() << "\n";
@@ -496,11 +505,7 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
       entry.update(v.fields);
       stop = plateaued(o, state.validation_history, state.step, v.error);
       state.validation_history.push_back({{"step", state.step}, {"error", v.error}});
-      if (v.error < state.best_validation_error) {
-        state.best_validation_error = v.error;
-        state.best_step = state.step;
-        nn::save_model(run.out_dir / "best.safetensors", net);
-      }
+      keep_if_best(v);
       if (!run.quiet)
         std::fprintf(stderr, "\nvalidation at step %lld: %s\n", static_cast<long long>(state.step),
                      v.text.c_str());
