@@ -29,6 +29,8 @@ add_library(rall_datasets STATIC
   src/simulated_sequence.cpp
   src/named_sequences.cpp
   src/model_scan.cpp
+  src/scan_filter.cpp
+  src/scan_augmentation.cpp
 )
 target_include_directories(rall_datasets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rall_datasets PUBLIC rall_core rall_metrics PRIVATE rall_warnings)

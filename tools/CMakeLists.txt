@@ -8,6 +8,8 @@ add_library(rall_tools_lib STATIC
   lib/src/trajectory_plot.cpp
   lib/src/line_plot.cpp
   lib/src/sim_vs_real.cpp
+  lib/src/real_samples.cpp
+  lib/src/real_radar_table.cpp
   lib/src/tracking_table.cpp
 )
 target_include_directories(rall_tools_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib/include)
@@ -36,6 +38,7 @@ add_executable(rall
   commands/map_build.cpp
   commands/world.cpp
   commands/sim_compare.cpp
+  commands/table_real.cpp
   commands/simulate.cpp
   commands/odometry.cpp
 )

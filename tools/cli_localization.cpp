@@ -50,6 +50,17 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
                    "Sigma)")
       ->check(CLI::IsMember({"det", "nll"}))
       ->capture_default_str();
+  train
+      ->add_option("--radar-lr-scale", ta->radar_lr_scale,
+                   "The radar branch's (F_m, F_r) learning rate relative to --lr; 0 freezes it")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  train
+      ->add_option("--augment", ta->augment,
+                   "Training inputs: none | artefacts (photometric and radar artefacts) | "
+                   "sim_params (simulated frames re-rendered with randomized parameters) | both")
+      ->check(CLI::IsMember({"none", "artefacts", "sim_params", "both"}))
+      ->capture_default_str();
   train->add_option("--seed", ta->seed, "Seed of the samples")->capture_default_str();
   train->add_option("--validate-every", ta->validate_every, "Steps")->capture_default_str();
   train->add_option("--checkpoint-every", ta->checkpoint_every, "Steps")->capture_default_str();

@@ -60,6 +60,34 @@ int main(int argc, char** argv) {
   table_tracking->add_option("--paper", tracking_paper,
                              "paper_values.json (default: results/ of the source)");
 
+  TableRealArgs tr;
+  auto* table_real = table->add_subcommand(
+      "real", "The measurement model on real radar, beside MAD, zero and simulated scans");
+  table_real
+      ->add_option("--data", tr.data,
+                   "Folder holding rall-official/, robotcar-sample/ and mulran-sample/")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  table_real->add_option("--weights", tr.weights, "Model files (one row each)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  table_real->add_option("--sequence", tr.sequences, "A real sequence folder (repeatable)")
+      ->check(CLI::ExistingDirectory);
+  table_real->add_option("--out", tr.out, "Folder for real_radar.json and .md")
+      ->capture_default_str();
+  table_real->add_option("--offsets-per-scan", tr.offsets_per_scan, "Per scan of a multi-scan set")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  table_real->add_option("--single-scan-offsets", tr.single_scan_offsets, "For the MulRan frame")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  table_real->add_option("--sequence-frames", tr.sequence_frames, "Frames used per --sequence")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  table_real->add_option("--seed", tr.seed, "Offsets and simulated scans")->capture_default_str();
+  table_real->add_option("--threads", tr.threads, "Torch threads")->capture_default_str();
+  table_real->add_flag("--quiet", tr.quiet, "No progress lines");
+
   CheckArgs ck;
   auto* check = app.add_subcommand("check", "Compare a report with a committed baseline");
   check->add_option("--baseline", ck.baseline, "Baseline JSON")
@@ -140,6 +168,7 @@ int main(int argc, char** argv) {
                                 tracking_paper.empty()
                                     ? fs::path(RALL_SOURCE_DIR) / "results" / "paper_values.json"
                                     : fs::path(tracking_paper));
+    if (*table_real) return run_table_real(tr);
     if (*check) return run_check(ck);
     if (*embed) return run_embed(em);
     if (*demo_cmd) return run_demo(demo);

@@ -7,6 +7,16 @@
 
 namespace rall::core {
 
+std::string scan_filter_name(ScanFilter kind) {
+  return kind == ScanFilter::kKStrongest ? "k_strongest" : "none";
+}
+
+ScanFilter scan_filter_from_name(const std::string& name) {
+  if (name == "none") return ScanFilter::kNone;
+  if (name == "k_strongest") return ScanFilter::kKStrongest;
+  throw std::invalid_argument("unknown scan filter '" + name + "' (known: none, k_strongest)");
+}
+
 std::vector<std::string> preset_names() {
   return {"paper", "release", "quick", "ablation-3", "ablation-9"};
 }
@@ -73,6 +83,10 @@ void validate(const ModelConfig& c) {
   if (c.l3_run_frames < 1) fail("l3_run_frames", "must be >= 1");
   if (c.threads < 1) fail("threads", "must be >= 1");
   if (c.device != "cpu" && c.device != "cuda") fail("device", "must be \"cpu\" or \"cuda\"");
+  if (c.scan_filter.k < 1) fail("scan_filter_k", "must be >= 1");
+  if (c.scan_filter.min_intensity < 0 || c.scan_filter.min_intensity > 255)
+    fail("scan_filter_min_intensity", "must be in [0, 255]");
+  if (!(c.scan_filter.min_range_m >= 0)) fail("scan_filter_min_range_m", "must be >= 0");
 }
 
 nlohmann::json to_json(const ModelConfig& c) {
@@ -95,7 +109,11 @@ nlohmann::json to_json(const ModelConfig& c) {
           {"odom_sigma_deg", c.odom_sigma_deg},
           {"l3_run_frames", c.l3_run_frames},
           {"threads", c.threads},
-          {"device", c.device}};
+          {"device", c.device},
+          {"scan_filter", scan_filter_name(c.scan_filter.kind)},
+          {"scan_filter_k", c.scan_filter.k},
+          {"scan_filter_min_intensity", c.scan_filter.min_intensity},
+          {"scan_filter_min_range_m", c.scan_filter.min_range_m}};
 }
 
 namespace {
@@ -155,6 +173,18 @@ ModelConfig config_from_json(const nlohmann::json& j, const std::string& source)
   maybe("l3_run_frames", c.l3_run_frames);
   maybe("threads", c.threads);
   maybe("device", c.device);
+  if (j.contains("scan_filter")) {
+    std::string name;
+    read_key(j, "scan_filter", name, source);
+    try {
+      c.scan_filter.kind = scan_filter_from_name(name);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(source + ": key 'scan_filter': " + e.what());
+    }
+  }
+  maybe("scan_filter_k", c.scan_filter.k);
+  maybe("scan_filter_min_intensity", c.scan_filter.min_intensity);
+  maybe("scan_filter_min_range_m", c.scan_filter.min_range_m);
   try {
     validate(c);
   } catch (const std::invalid_argument& e) {

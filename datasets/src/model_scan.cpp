@@ -1,6 +1,7 @@
 #include "rall/datasets/model_scan.hpp"
 
 #include "rall/core/model_inputs.hpp"
+#include "rall/datasets/scan_filter.hpp"
 
 namespace rall::datasets {
 
@@ -22,14 +23,31 @@ ModelScanImages::ModelScanImages(const core::ModelConfig& config, double source_
       converter_(fine_grid(config, factor_)) {}
 
 cv::Mat ModelScanImages::operator()(const Sequence& sequence, std::size_t frame) {
-  const cv::Mat fine = sequence.description().layout == "release"
-                           ? sequence.cartesian(frame, converter_.grid())
-                           : converter_.convert(sequence.scan(frame));
-  return core::area_downsample(fine, config_.image_px, factor_);
+  if (sequence.description().layout != "release") return (*this)(sequence.scan(frame));
+  if (config_.scan_filter.kind != core::ScanFilter::kNone)
+    throw std::invalid_argument(sequence.dir().string() +
+                                ": the release layout has no polar scans for the model's scan "
+                                "filter '" +
+                                core::scan_filter_name(config_.scan_filter.kind) + "'");
+  return core::area_downsample(sequence.cartesian(frame, converter_.grid()), config_.image_px,
+                               factor_);
 }
 
 cv::Mat ModelScanImages::operator()(const PolarScan& scan) {
-  return core::area_downsample(converter_.convert(scan), config_.image_px, factor_);
+  const PolarScan filtered =
+      apply_scan_filter(scan, config_.scan_filter, converter_.grid().res_m);
+  return core::area_downsample(converter_.convert(filtered), config_.image_px, factor_);
+}
+
+cv::Mat ModelScanImages::augmented(const Sequence& sequence, std::size_t frame,
+                                   Augmentation augmentation, uint64_t key) {
+  if (augmentation == Augmentation::kNone) return (*this)(sequence, frame);
+  PolarScan scan = uses_sim_params(augmentation)
+                       ? sequence.scan_rendered_with(
+                             frame, randomize_sim_params(sequence.sim_params(), key))
+                       : sequence.scan(frame);
+  if (uses_artefacts(augmentation)) scan = augment_artefacts(scan, key);
+  return (*this)(scan);
 }
 
 }  // namespace rall::datasets

@@ -222,30 +222,59 @@ PolarScan Sequence::scan(std::size_t i) const {
   if (description_.radar_source != "simulated")
     metrics::throw_input_error(f.radar_file.empty() ? dir_.string() : f.radar_file.string(), 0,
                                "missing radar scan of frame " + std::to_string(i));
-  if (!on_demand_) {
-    auto od = std::make_unique<OnDemand>();
-    od->info = core::read_map_json(map_json());
-    od->map = core::load_map_image(od->info);
-    od->params = sim_params_from_json(*description_.sim_params);
-    od->route = read_pose2_file(resolve(dir_, description_.sim_route));
-    const cv::Mat vegetation = load_vegetation_mask(
-        description_.sim_vegetation.empty() ? fs::path()
-                                            : resolve(dir_, description_.sim_vegetation),
-        od->map);
-    od->world = std::make_unique<SimWorld>(od->map, od->info, od->route, od->params,
-                                           *description_.sim_seed, vegetation);
-    od->simulator =
-        std::make_unique<RadarSimulator>(*od->world, sensor, od->params, *description_.sim_seed);
-    on_demand_ = std::move(od);
-  }
+  return render_on_demand(i, nullptr);
+}
+
+void Sequence::prepare_on_demand() const {
+  if (on_demand_) return;
+  const RadarSensor sensor = sensor_of(description_);
+  auto od = std::make_unique<OnDemand>();
+  od->info = core::read_map_json(map_json());
+  od->map = core::load_map_image(od->info);
+  od->params = sim_params_from_json(*description_.sim_params);
+  od->route = read_pose2_file(resolve(dir_, description_.sim_route));
+  const cv::Mat vegetation = load_vegetation_mask(
+      description_.sim_vegetation.empty() ? fs::path()
+                                          : resolve(dir_, description_.sim_vegetation),
+      od->map);
+  od->world = std::make_unique<SimWorld>(od->map, od->info, od->route, od->params,
+                                         *description_.sim_seed, vegetation);
+  od->simulator =
+      std::make_unique<RadarSimulator>(*od->world, sensor, od->params, *description_.sim_seed);
+  on_demand_ = std::move(od);
+}
+
+PolarScan Sequence::render_on_demand(std::size_t i, const RadarSimParams* params) const {
+  prepare_on_demand();
   const int route_frame =
       description_.sim_route_first + description_.first_frame + static_cast<int>(i);
   if (route_frame >= static_cast<int>(on_demand_->route.size()))
     metrics::throw_input_error(resolve(dir_, description_.sim_route).string(), 0,
                                "has no pose for frame " + std::to_string(route_frame));
   // The route's own pose, not the GT read back from text: the same bytes as when written.
-  return render_as_written(*on_demand_->simulator, route_frame, on_demand_->route[route_frame],
-                           on_demand_->params.frame_period_s, description_.layout);
+  const core::Pose2& pose = on_demand_->route[route_frame];
+  if (!params)
+    return render_as_written(*on_demand_->simulator, route_frame, pose,
+                             on_demand_->params.frame_period_s, description_.layout);
+  const RadarSimulator other(*on_demand_->world, sensor_of(description_), *params,
+                             *description_.sim_seed);
+  return render_as_written(other, route_frame, pose, on_demand_->params.frame_period_s,
+                           description_.layout);
+}
+
+const RadarSimParams& Sequence::sim_params() const {
+  if (!is_simulated())
+    throw std::invalid_argument(dir_.string() + ": not a simulated sequence (no sim_params)");
+  prepare_on_demand();
+  return on_demand_->params;
+}
+
+PolarScan Sequence::scan_rendered_with(std::size_t i, const RadarSimParams& params) const {
+  frames_.at(i);
+  if (!is_simulated())
+    throw std::invalid_argument(dir_.string() +
+                                ": only a simulated sequence renders with other parameters");
+  return render_on_demand(i, &params);
 }
 
 cv::Mat Sequence::cartesian(std::size_t i, const CartesianGrid& grid) const {

@@ -69,4 +69,17 @@ datasets::RadarSimParams load_sim_params(const std::string& path);
 // Exit 4 when a threshold is missed.
 int run_sim_compare(const SimCompareArgs& args);
 
+struct TableRealArgs {
+  std::string data, out = "results";
+  std::vector<std::string> weights, sequences;
+  int offsets_per_scan = 10;     // sets of several scans (the RobotCar sample, sequences)
+  int single_scan_offsets = 40;  // a set of one scan (the MulRan frame)
+  int sequence_frames = 20;      // frames used of each --sequence, evenly spread
+  uint64_t seed = 1;
+  int threads = 2;
+  bool quiet = false;
+};
+// The measurement on real radar: real_radar.json and real_radar.md.
+int run_table_real(const TableRealArgs& args);
+
 }  // namespace rall::tools

@@ -14,6 +14,8 @@ struct TrainArgs {
   int threads = 2, batch = 1;
   double lr = 1e-4, patch_lr_scale = 0.01;
   double max_grad_norm = 0.0;
+  double radar_lr_scale = 1.0;
+  std::string augment = "none";
   bool l3_detach_covariance = false;
   std::string l3_form = "det";
   unsigned long long seed = 1;

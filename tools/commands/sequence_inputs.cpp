@@ -21,6 +21,11 @@ cv::Mat SequenceInputs::scan(const datasets::PolarScan& polar) {
   return (*scans_)(polar);
 }
 
+cv::Mat SequenceInputs::augmented_scan(int frame, datasets::Augmentation augmentation,
+                                       uint64_t key) {
+  return scans_->augmented(sequence_, static_cast<std::size_t>(frame), augmentation, key);
+}
+
 cv::Mat SequenceInputs::map_crop(const core::Pose2& pose) const {
   return core::model_map_crop(map_, info_, pose, config_);
 }

@@ -41,9 +41,18 @@ core::training::TrainingData data_from(SequenceInputs& inputs, const TrainArgs& 
   data.description = inputs.sequence().description().name + " (" +
                      inputs.sequence().description().radar_source + " radar), frames " +
                      std::to_string(first) + ":" + std::to_string(end);
+  data.radar_source = inputs.sequence().description().radar_source;
   SequenceInputs* in = &inputs;
   data.gt = [in](int frame) { return in->gt().at(frame); };
   data.scan = [in](int frame) { return in->scan(frame); };
+  const datasets::Augmentation augmentation = datasets::augmentation_from_name(args.augment);
+  if (datasets::uses_sim_params(augmentation) && !inputs.sequence().is_simulated())
+    throw std::invalid_argument(args.train + ": --augment " + args.augment +
+                                " re-renders frames and needs a simulated sequence");
+  if (augmentation != datasets::Augmentation::kNone)
+    data.training_scan = [in, augmentation](int frame, uint64_t key) {
+      return in->augmented_scan(frame, augmentation, key);
+    };
   data.map_crop = [in](const core::Pose2& pose) { return in->map_crop(pose); };
   if (!inputs.sequence().odometry().empty())
     data.odometry = [in](int frame) { return in->sequence().odometry().at(frame); };
@@ -100,6 +109,8 @@ int run_train(const TrainArgs& args) {
   o.checkpoint_every = args.checkpoint_every;
   o.validation_samples = args.validation_samples;
   o.patch_init = args.patch_init;
+  o.radar_lr_scale = args.radar_lr_scale;
+  o.augmentation = args.augment;
   SequenceInputs inputs(args.train, config);
   const core::training::TrainingData data = data_from(inputs, args);
   if (o.stage == "l3" && !data.odometry)

@@ -41,6 +41,11 @@ OffsetMeasurement to_measurement(const nn::OffsetDistribution& d,
   return m;
 }
 
+double zncc(const torch::Tensor& a, const torch::Tensor& b) {
+  const torch::Tensor x = a.flatten() - a.mean(), y = b.flatten() - b.mean();
+  return (x.dot(y) / (x.norm() * y.norm() + 1e-12)).item<double>();
+}
+
 void check_crops(const std::vector<cv::Mat>& crops, const std::vector<Pose2>& at) {
   if (crops.size() != at.size())
     throw std::invalid_argument("measurement: " + std::to_string(crops.size()) + " crops but " +
@@ -74,6 +79,12 @@ class NetworkMeasurement : public MeasurementModel {
     }
     return out;
   }
+  double embedding_correlation(const cv::Mat& scan, const cv::Mat& map_crop) override {
+    torch::NoGradGuard no_grad;
+    const int s = net_->config.image_px;
+    return zncc(net_->embedding->embed_scan(image_tensor(scan, s, "scan")),
+                net_->embedding->embed_map(image_tensor(map_crop, s, "map crop")));
+  }
   const ModelConfig& config() const override { return net_->config; }
 
  private:
@@ -94,6 +105,10 @@ class MadMeasurement : public MeasurementModel {
     const torch::Tensor mad = diff.abs().mean({2, 3});  // (1, n)
     const torch::Tensor scaled = (mad - mad.mean()) / (mad.std() + 1e-12);
     return to_measurement(nn::distribution_from_differences(scaled, grid_), mad, config_, at);
+  }
+  double embedding_correlation(const cv::Mat& scan, const cv::Mat& map_crop) override {
+    const int s = config_.image_px;
+    return zncc(image_tensor(scan, s, "scan"), image_tensor(map_crop, s, "map crop"));
   }
   const ModelConfig& config() const override { return config_; }
 

@@ -56,11 +56,14 @@ struct OffsetBatch {
   torch::Tensor scan, map, truth;
 };
 
-OffsetBatch make_offset_batch(const std::vector<OffsetSample>& samples, const TrainingData& data) {
+// augment: training samples through data.training_scan when it is set (never validation).
+OffsetBatch make_offset_batch(const std::vector<OffsetSample>& samples, const TrainingData& data,
+                              bool augment = false) {
   std::vector<cv::Mat> scans, maps;
   std::vector<Pose2> truths;
   for (const OffsetSample& s : samples) {
-    scans.push_back(data.scan(s.frame));
+    scans.push_back(augment && data.training_scan ? data.training_scan(s.frame, s.key)
+                                                  : data.scan(s.frame));
     maps.push_back(data.map_crop(prior_for_offset(data.gt(s.frame), s.offset)));
     truths.push_back(s.offset);
   }
@@ -86,7 +89,12 @@ RunBatch make_run_batch(uint64_t seed, int64_t step, int batch, const ModelConfi
   }
   for (int t = 0; t < k; ++t) {
     std::vector<cv::Mat> scans;
-    for (int s : r.start_frames) scans.push_back(data.scan(s + t));
+    for (int b = 0; b < batch; ++b) {
+      const int frame = r.start_frames[b] + t;
+      scans.push_back(data.training_scan
+                          ? data.training_scan(frame, run_frame_key(seed, step, b, t))
+                          : data.scan(frame));
+    }
     r.scans.push_back(images_to_tensor(scans));
   }
   return r;
@@ -266,15 +274,16 @@ double learning_rate_at(const TrainingOptions& o, int64_t step) {
   return o.learning_rate * std::pow(o.lr_decay, static_cast<double>(step / o.lr_decay_every));
 }
 
-// Group 0: the embedding networks; group 1: the similarity network, at patch_lr_scale times the
+// Group 0: the lidar embedding; group 1: the similarity network, at patch_lr_scale times the
 // rate. Adam moves every weight by about the rate per step whatever its gradient, and the
 // similarity network's n-to-n convolutions sum n * 16 such moves into each output: at the
 // embeddings' rate one step undoes a mismatch initialisation.
-void set_learning_rate(torch::optim::Adam& optimizer, double lr, double patch_lr_scale) {
+// Group 2: the radar branch (F_m, F_r and its head), at radar_lr_scale times the rate.
+void set_learning_rate(torch::optim::Adam& optimizer, double lr, const TrainingOptions& o) {
   auto& groups = optimizer.param_groups();
+  const double scale[3] = {1.0, o.patch_lr_scale, o.radar_lr_scale};
   for (std::size_t g = 0; g < groups.size(); ++g)
-    static_cast<torch::optim::AdamOptions&>(groups[g].options())
-        .lr(g == 0 ? lr : lr * patch_lr_scale);
+    static_cast<torch::optim::AdamOptions&>(groups[g].options()).lr(lr * scale[g]);
 }
 
 // The gradient's global L2 norm before clipping; max_norm 0 leaves the gradient as it is.
@@ -285,11 +294,37 @@ double clip_gradient(nn::RallNet& net, double max_norm) {
 
 torch::optim::Adam make_optimizer(nn::RallNet& net, const TrainingOptions& o) {
   std::vector<torch::optim::OptimizerParamGroup> groups;
-  groups.emplace_back(net->embedding->parameters());
+  std::vector<torch::Tensor> radar, lidar;
+  for (const auto& p : net->embedding->named_parameters()) {
+    const bool is_lidar = p.key().rfind("lidar_nn", 0) == 0 || p.key().rfind("feat_net_lidar", 0) == 0;
+    (is_lidar ? lidar : radar).push_back(p.value());
+  }
+  groups.emplace_back(lidar);
   groups.emplace_back(net->similarity_network().parameters());
+  groups.emplace_back(radar);
   torch::optim::Adam optimizer(groups, torch::optim::AdamOptions(o.learning_rate));
-  set_learning_rate(optimizer, o.learning_rate, o.patch_lr_scale);
+  set_learning_rate(optimizer, o.learning_rate, o);
   return optimizer;
+}
+
+// A whole model to train on under `config`: its architecture (everything but the training and
+// input-filter keys) must match; the model then carries `config`, its scan filter included, so
+// the saved model names the inputs it was trained on.
+nn::RallNet load_full_model_as(const fs::path& weights, const ModelConfig& config) {
+  nn::RallNet net = nn::load_model(weights, config);
+  nlohmann::json have = to_json(net->config), want = to_json(config);
+  for (const char* free_key :
+       {"preset", "threads", "device", "scan_filter", "scan_filter_k", "scan_filter_min_intensity",
+        "scan_filter_min_range_m", "l1_weight", "l2_trans_weight", "l2_rot_weight_per_deg2",
+        "l3_det_weight", "odom_sigma_m", "odom_sigma_deg", "l3_run_frames"}) {
+    have.erase(free_key);
+    want.erase(free_key);
+  }
+  if (have != want)
+    throw std::invalid_argument(weights.string() + ": its architecture " + have.dump() +
+                                " differs from the training config's " + want.dump());
+  net->config = config;
+  return net;
 }
 
 void check_inputs(const ModelConfig& config, const TrainingOptions& o, const TrainingData& data) {
@@ -300,11 +335,11 @@ void check_inputs(const ModelConfig& config, const TrainingOptions& o, const Tra
                                 "'");
   if (o.steps < 1 || o.batch < 1 || o.checkpoint_every < 1 || o.validate_every < 1 ||
       o.lr_decay_every < 1 || o.validation_samples < 1 || o.threads < 1 ||
-      !(o.learning_rate > 0.0) || !(o.patch_lr_scale > 0.0))
+      !(o.learning_rate > 0.0) || !(o.patch_lr_scale > 0.0) || !(o.radar_lr_scale >= 0.0))
     throw std::invalid_argument(
         "training options: steps, batch, checkpoint_every, "
         "validate_every, lr_decay_every, validation_samples, threads, "
-        "learning_rate and patch_lr_scale must be positive");
+        "learning_rate and patch_lr_scale must be positive, radar_lr_scale >= 0");
   if (data.train_frames.empty() || data.validation_frames.empty())
     throw std::invalid_argument("training data '" + data.description +
                                 "': no training or no validation frames");
@@ -363,7 +398,7 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
     if (run.init_is_embedding_only)
       nn::load_embedding_weights(net, run.init_weights);
     else
-      net = nn::load_model(run.init_weights, config);
+      net = load_full_model_as(run.init_weights, config);
   }
   net->set_training(true);
   torch::optim::Adam optimizer = make_optimizer(net, o);
@@ -390,6 +425,7 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
   write_text_atomically(run.out_dir / "training.json",
                         nlohmann::json{{"options", to_json(o)},
                                        {"data", data.description},
+                                       {"radar_source", data.radar_source},
                                        {"train_frames", data.train_frames.size()},
                                        {"validation_frames", data.validation_frames.size()},
                                        {"init_weights", run.init_weights.string()}}
@@ -410,7 +446,7 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
     std::vector<OffsetSample> samples;
     for (int b = 0; b < o.batch; ++b)
       samples.push_back(training_sample(o.seed, step, b, data.train_frames, config));
-    return make_offset_batch(samples, data);
+    return make_offset_batch(samples, data, /*augment=*/true);
   };
   auto prepare_l3 = [&](int64_t step) {
     return make_run_batch(o.seed, step, o.batch, config, data);
@@ -468,7 +504,7 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
   double smoothed = std::nan("");
   for (int64_t step = state.step; step < o.steps; ++step) {
     const auto t0 = std::chrono::steady_clock::now();
-    set_learning_rate(optimizer, learning_rate_at(o, step), o.patch_lr_scale);
+    set_learning_rate(optimizer, learning_rate_at(o, step), o);
     StepLosses losses;
     if (o.stage != "l3") {
       const OffsetBatch batch = next_l12.get();

@@ -23,6 +23,8 @@ nlohmann::json to_json(const TrainingOptions& o) {
           {"l3_form", o.l3_form},
           {"max_grad_norm", o.max_grad_norm},
           {"patch_init", o.patch_init},
+          {"radar_lr_scale", o.radar_lr_scale},
+          {"augmentation", o.augmentation},
           {"seed", o.seed},
           {"threads", o.threads}};
 }
@@ -60,6 +62,8 @@ TrainingOptions training_options_from_json(const nlohmann::json& j, const std::s
   read("l3_form", o.l3_form);
   read("max_grad_norm", o.max_grad_norm);
   read("patch_init", o.patch_init);
+  read("radar_lr_scale", o.radar_lr_scale);
+  read("augmentation", o.augmentation);
   read("seed", o.seed);
   read("threads", o.threads);
   return o;

@@ -8,6 +8,7 @@ namespace {
 
 constexpr uint64_t kTrainStream = 0x7472616e;  // distinct streams for training and validation
 constexpr uint64_t kValidationStream = 0x76616c69;
+constexpr uint64_t kAugmentStream = 0x61756720;
 
 uint64_t splitmix64(uint64_t x) {
   x += 0x9e3779b97f4a7c15ULL;
@@ -50,7 +51,14 @@ OffsetSample training_sample(uint64_t seed, int64_t step, int slot, const std::v
   OffsetSample s;
   s.frame = frames[random.index(frames.size())];
   s.offset = random_offset(random, config);
+  s.key = splitmix64(splitmix64(splitmix64(seed) ^ kAugmentStream) ^
+                     (static_cast<uint64_t>(step) * 1024 + slot));
   return s;
+}
+
+uint64_t run_frame_key(uint64_t seed, int64_t step, int run, int t) {
+  return splitmix64(splitmix64(splitmix64(seed) ^ kAugmentStream ^ 0x6c33) ^
+                    ((static_cast<uint64_t>(step) * 1024 + run) * 64 + t));
 }
 
 std::vector<OffsetSample> validation_samples(uint64_t seed, int count,

@@ -27,7 +27,11 @@ Pose2 random_offset(SampleRandom& random, const ModelConfig& config, double frac
 struct OffsetSample {
   int frame = 0;
   Pose2 offset;  // the d with prior ⊞ d = GT
+  uint64_t key = 0;  // the sample's augmentation draw (training samples only)
 };
+
+// The augmentation key of run `run`'s frame t in step `step` (stage l3).
+uint64_t run_frame_key(uint64_t seed, int64_t step, int run, int t);
 
 // Stage l12: sample `slot` of step `step`.
 OffsetSample training_sample(uint64_t seed, int64_t step, int slot, const std::vector<int>& frames,

@@ -17,6 +17,27 @@
 
 namespace rall::core {
 
+// What every radar scan goes through before the network, in training and at inference alike,
+// in the polar domain (datasets/scan_filter.hpp):
+//   none         the scan as read;
+//   k_strongest  per azimuth, the k strongest bins at or above min_intensity and beyond
+//                min_range_m keep their value, every other bin becomes 0 (CFEAR's filter; its
+//                Oxford settings k = 12, z_min = 60 are the defaults). Real and simulated radar
+//                then both show only their strongest returns: clutter, speckle, range streaks
+//                and the near-range ring go, and so do most of the simulator's own artefacts.
+enum class ScanFilter { kNone, kKStrongest };
+
+struct ScanFilterConfig {
+  ScanFilter kind = ScanFilter::kNone;
+  int k = 12;              // bins kept per azimuth
+  int min_intensity = 60;  // of 255
+  double min_range_m = 2.5;
+};
+
+std::string scan_filter_name(ScanFilter kind);
+// Throws std::invalid_argument naming the known filters.
+ScanFilter scan_filter_from_name(const std::string& name);
+
 struct ModelConfig {
   std::string preset = "paper";
   int image_px = 512;
@@ -43,6 +64,7 @@ struct ModelConfig {
   int l3_run_frames = 5;
   int threads = 2;
   std::string device = "cpu";
+  ScanFilterConfig scan_filter;
 
   int candidates() const { return offset_steps * offset_steps * offset_steps; }
   int patch_px() const { return image_px / patch_grid; }

@@ -33,6 +33,7 @@
 #include "rall/core/pose2.hpp"
 #include "rall/datasets/polar_to_cartesian.hpp"
 #include "rall/datasets/radar_scan.hpp"
+#include "rall/datasets/sim_params.hpp"
 
 namespace rall::datasets {
 
@@ -114,6 +115,14 @@ class Sequence {
   // Reads frame i's radar file; for simulated data whose file is missing, renders it (the same
   // bytes as when the sequence was written).
   PolarScan scan(std::size_t i) const;
+  // Simulated sequences only: frame i rendered afresh with other simulator parameters on the
+  // sequence's own world and seed (training's domain randomization). Throws
+  // std::invalid_argument for real data.
+  PolarScan scan_rendered_with(std::size_t i, const RadarSimParams& params) const;
+  bool is_simulated() const {
+    return description_.radar_source == "simulated" && description_.sim_params.has_value();
+  }
+  const RadarSimParams& sim_params() const;
   // Frame i as a cartesian image: the release layout's own pre-rendered PNG (which must be
   // grid.size_px square), otherwise scan(i) converted on `grid`.
   cv::Mat cartesian(std::size_t i, const CartesianGrid& grid) const;
@@ -128,6 +137,8 @@ class Sequence {
   std::vector<SequenceFrame> frames_;
   std::vector<core::Pose2> odometry_;
   struct OnDemand;
+  void prepare_on_demand() const;
+  PolarScan render_on_demand(std::size_t i, const RadarSimParams* params) const;
   mutable std::unique_ptr<OnDemand> on_demand_;
 };
 

@@ -45,6 +45,10 @@ class MeasurementModel {
                                                        const std::vector<cv::Mat>& crops,
                                                        const std::vector<Pose2>& at,
                                                        bool with_embedding_distance);
+  // Zero-mean normalised cross-correlation of the scan's and the map crop's embeddings, both
+  // at the crop's pose (no offset): how well the two branches agree there, needing no
+  // offsets. MAD's embeddings are the images themselves.
+  virtual double embedding_correlation(const cv::Mat& scan, const cv::Mat& map_crop) = 0;
   virtual const ModelConfig& config() const = 0;
 };
 

@@ -58,6 +58,12 @@ struct TrainingOptions {
   // How a patch network that does not come from the init weights starts: "random" (LibTorch's
   // default) or "mismatch" (PatchNetImpl::init_as_mismatch_detector; needs patch_norm frozen).
   std::string patch_init = "mismatch";
+  // The radar branch's (F_m, F_r and its head) learning rate relative to the embeddings'
+  // (0 freezes it): adapting to new inputs in the lidar and similarity networks only.
+  double radar_lr_scale = 1.0;
+  // The training inputs' augmentation, as TrainingData::training_scan implements it (recorded
+  // here so that a resume with another one is refused): none | artefacts | sim_params | both.
+  std::string augmentation = "none";
   uint64_t seed = 1;
   int threads = 2;
 };
@@ -70,9 +76,13 @@ TrainingOptions training_options_from_json(const nlohmann::json& j, const std::s
 // (CV_32F, image_px square, [0, 1]; see rall/core/model_inputs.hpp).
 struct TrainingData {
   std::string description;  // e.g. the sequence name, for training.json
+  std::string radar_source;  // "real" | "simulated", for training.json
   std::vector<int> train_frames, validation_frames;
   std::function<Pose2(int frame)> gt;
   std::function<cv::Mat(int frame)> scan;
+  // Optional: a training sample's scan, augmented as drawn from `key` (which derives from the
+  // seed, step and slot alone). Validation always uses `scan`.
+  std::function<cv::Mat(int frame, uint64_t key)> training_scan;
   std::function<cv::Mat(const Pose2& pose)> map_crop;
   // Stage l3: odometry step from frame i to i + 1 (release convention), for i in the frames.
   std::function<Pose2(int frame)> odometry;

@@ -1,0 +1,27 @@
+#pragma once
+// `rall table real`'s statistics and its Markdown: offset errors per scan (the network, MAD and
+// zero prediction on real scans and on simulated scans at the same poses and offsets) to mean,
+// median and a 95 % bootstrap interval over scans, and real_radar.md from real_radar.json.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace rall::tools {
+
+// One measured offset: estimate minus truth, (m, m, deg).
+using OffsetErrorXyt = std::array<double, 3>;
+
+// per_scan[s]: the errors of scan s's offsets. Keys: scans, offsets, mean_abs_{x_m,y_m,theta_deg}
+// with ci95_* = [lo, hi] (2 000 bootstrap resamples of the scans, or of the offsets when there
+// is a single scan: bootstrap_unit says which), median_abs_*, fraction_within_1m_1deg (|error
+// translation| <= 1 m and |dtheta| <= 1 deg). Throws std::invalid_argument on no errors.
+nlohmann::json offset_error_stats(const std::vector<std::vector<OffsetErrorXyt>>& per_scan,
+                                  uint64_t seed);
+
+// real_radar.md: one table per offset-range block and place, the verdict of the RobotCar gate.
+std::string real_radar_markdown(const nlohmann::json& report);
+
+}  // namespace rall::tools

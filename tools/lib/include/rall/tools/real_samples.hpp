@@ -1,0 +1,51 @@
+#pragma once
+// The real radar in ../shared/data placed on the release's maps, for every comparison of real
+// with simulated radar (`rall sim compare`, `rall table real`):
+//   robotcar-sample: eleven CTS350-X scans of drive 2019-01-10-14-36-48; the first is placed
+//     at Oxford-02 frame 4379 and refined by map correlation (good to about 0.5 m), the rest
+//     chained from it by the sample's gt/radar_odometry.csv;
+//   mulran-sample: one CIR204-H frame at DCC-01 frame 0, refined by map correlation (its pose
+//     is itself a map-correlation result, good to about 0.5 m).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "rall/core/map_info.hpp"
+#include "rall/core/pose2.hpp"
+#include "rall/datasets/radar_scan.hpp"
+#include "rall/datasets/sim_params.hpp"
+
+namespace rall::tools {
+
+struct RealScanSet {
+  std::string name;     // robotcar-sample | mulran-sample | a sequence's name
+  std::string dataset;  // RobotCar | MulRan
+  datasets::RadarSensor sensor;
+  cv::Mat map;  // the lidar map
+  core::MapInfo map_info;
+  std::vector<datasets::PolarScan> scans;
+  std::vector<core::Pose2> poses;  // one per scan, map frame
+  // The route a simulated world is edited along (the release GT nearby).
+  std::vector<core::Pose2> world_route;
+  nlohmann::json ground_truth;  // how the poses were obtained, with their uncertainty
+  std::vector<std::filesystem::path> inputs;  // for provenance
+};
+
+// Throw metrics::InputError naming a missing file. data: the folder holding rall-official/,
+// robotcar-sample/ and mulran-sample/.
+RealScanSet load_robotcar_sample(const std::filesystem::path& data);
+RealScanSet load_mulran_sample(const std::filesystem::path& data);
+// Up to max_frames frames, evenly spread, of a real sequence folder (`rall dataset init`), at
+// its own GT.
+RealScanSet load_real_sequence(const std::filesystem::path& dir, int max_frames);
+
+// The simulator's scans at the set's poses (scan i as frame i, 0.25 s apart), on a world built
+// from the set's map and edited along its world_route.
+std::vector<datasets::PolarScan> simulate_at_poses(const RealScanSet& set,
+                                                   const datasets::RadarSimParams& params,
+                                                   uint64_t seed);
+
+}  // namespace rall::tools
