@@ -30,6 +30,7 @@ add_library(rall_datasets STATIC
   src/named_sequences.cpp
   src/model_scan.cpp
   src/scan_filter.cpp
+  src/radar_realism_stats.cpp
   src/scan_augmentation.cpp
 )
 target_include_directories(rall_datasets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -87,6 +87,8 @@ int main(int argc, char** argv) {
   table_real->add_option("--seed", tr.seed, "Offsets and simulated scans")->capture_default_str();
   table_real->add_option("--threads", tr.threads, "Torch threads")->capture_default_str();
   table_real->add_flag("--quiet", tr.quiet, "No progress lines");
+  table_real->add_flag("--check-ground-truth", tr.check_ground_truth,
+                       "Record where map correlation would move each scan's pose (slow)");
 
   CheckArgs ck;
   auto* check = app.add_subcommand("check", "Compare a report with a committed baseline");

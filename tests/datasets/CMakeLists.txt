@@ -11,4 +11,5 @@ rall_add_test(test_datasets_lidar_map test_lidar_map_builder.cpp LIBS rall_datas
 rall_add_test(test_datasets_world test_world_generator.cpp LIBS rall_datasets)
 rall_add_test(test_datasets_simulator test_radar_simulator.cpp LIBS rall_datasets)
 rall_add_test(test_datasets_sequence test_sequence.cpp LIBS rall_datasets)
-rall_add_test(test_datasets_scan_filter test_scan_filter.cpp LIBS rall_datasets)
+rall_add_test(test_datasets_scan_filter test_scan_filter.cpp test_radar_realism_stats.cpp
+              LIBS rall_datasets)

@@ -33,3 +33,10 @@ add_test(NAME localization_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/localization_cli.sh $<TARGET_FILE:rall>
                  ${CMAKE_BINARY_DIR}/localization_cli)
 set_tests_properties(localization_cli PROPERTIES TIMEOUT 900)
+
+# rall train on the real RobotCar sample (a sequence from rall dataset init): the real path of
+# training keeps working.
+add_test(NAME train_real_sample
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/train_real.sh $<TARGET_FILE:rall>
+                 ${RALL_SHARED_DATA_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/train_real)
+set_tests_properties(train_real_sample PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

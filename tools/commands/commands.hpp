@@ -78,6 +78,7 @@ struct TableRealArgs {
   uint64_t seed = 1;
   int threads = 2;
   bool quiet = false;
+  bool check_ground_truth = false;  // per-scan map-correlation check of the poses (slow)
 };
 // The measurement on real radar: real_radar.json and real_radar.md.
 int run_table_real(const TableRealArgs& args);

@@ -25,6 +25,13 @@ datasets::RadarSimParams load_sim_params(const std::string& path) {
 
 namespace {
 
+std::string verdict_of(const nlohmann::json& c) {
+  std::string verdict;
+  for (const auto& [key, ok] : c["pass"].items())
+    if (key != "all" && !ok.get<bool>()) verdict += (verdict.empty() ? "missed: " : ", ") + key;
+  return verdict.empty() ? "all met" : verdict;
+}
+
 std::string row(const std::string& what, const std::string& side, const nlohmann::json& c) {
   char buf[320];
   const nlohmann::json& e = c["map_energy_ratio"];
@@ -34,13 +41,67 @@ std::string row(const std::string& what, const std::string& side, const nlohmann
                 c["azimuth_autocorr_max_abs_diff"].get<double>(),
                 c["range_autocorr_max_abs_diff"].get<double>(),
                 e.is_null() ? "–" : std::to_string(e.get<double>()).substr(0, 4).c_str());
-  std::string verdict;
-  if (c.contains("pass")) {
-    for (const auto& [key, ok] : c["pass"].items())
-      if (key != "all" && !ok.get<bool>()) verdict += (verdict.empty() ? "missed: " : ", ") + key;
-    if (verdict.empty()) verdict = "all met";
+  return std::string(buf) + " " + (c.contains("pass") ? verdict_of(c) : "") + " |\n";
+}
+
+std::string realism_row(const std::string& what, const std::string& side, const nlohmann::json& c) {
+  char buf[320];
+  std::snprintf(buf, sizeof buf, "| %s | %s | %.3f | %.3f | %.3f | %.2f | %s |\n", what.c_str(),
+                side.c_str(), c["wall_continuity_abs_diff"].get<double>(),
+                c["azimuth_hf_power_abs_diff"].get<double>(),
+                c["map_zncc_max_abs_diff"].get<double>(), c["near_ring_ratio"].get<double>(),
+                verdict_of(c).c_str());
+  return buf;
+}
+
+std::string realism_values(const std::string& what, const nlohmann::json& s) {
+  std::string zncc = "–";
+  if (s.contains("map_zncc_by_range")) {
+    zncc.clear();
+    for (const auto& z : s["map_zncc_by_range"])
+      zncc += (zncc.empty() ? "" : " / ") + std::to_string(z.get<double>()).substr(0, 5);
   }
-  return std::string(buf) + " " + verdict + " |\n";
+  char buf[320];
+  std::snprintf(buf, sizeof buf, "| %s | %.3f | %.3f | %s | %.2f |\n", what.c_str(),
+                s["wall_continuity"].get<double>(), s["azimuth_hf_power"].get<double>(),
+                zncc.c_str(), s["near_ring_ratio"].get<double>());
+  return buf;
+}
+
+// The realism statistics (radar_realism_stats.hpp): differences with thresholds, then values.
+std::string realism_tables(const nlohmann::json& r) {
+  const nlohmann::json& x = r["realism"];
+  const nlohmann::json& t = x["thresholds"];
+  std::string md =
+      "\n## How structure shows (realism statistics)\n\nThresholds fixed from real against "
+      "real before any simulator change; reported, not yet part of the exit code (the simulator "
+      "has not been changed to meet them: training covers the gaps by randomizing it).\n\n"
+      "| data | compared | wall continuity, abs diff | azimuth HF power, abs diff | map ZNCC by "
+      "range, max abs diff | near-ring ratio | verdict |\n|---|---|---|---|---|---|---|\n";
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "| thresholds | | <= %.2f | <= %.2f | <= %.2f | <= %.1f | |\n",
+                t["wall_continuity_abs_max"].get<double>(),
+                t["azimuth_hf_power_abs_max"].get<double>(), t["map_zncc_abs_max"].get<double>(),
+                t["near_ring_ratio_max"].get<double>());
+  md += buf;
+  for (const auto& [key, label] : {std::pair<std::string, std::string>{"mulran", "MulRan"},
+                                   {"oxford", "Oxford"}}) {
+    md += realism_row(label, "simulated", x[key]["simulated_vs_real"]);
+    md += realism_row("", "naive: map as radar", x[key]["naive_vs_real"]);
+  }
+  md += realism_row("real vs real", "Oxford scans 0-4 vs 5-10",
+                    x["real_vs_real"]["oxford_first5_vs_rest"]);
+  md += realism_row("real vs real", "Oxford vs MulRan (no map)",
+                    x["real_vs_real"]["oxford_vs_mulran"]);
+  md += "\n| radar | wall continuity | azimuth HF power | map ZNCC at 2.5-15 / 15-30 / 30-45 / "
+        "45-64 m | near-ring ratio |\n|---|---|---|---|---|\n";
+  for (const auto& [key, label] : {std::pair<std::string, std::string>{"mulran", "MulRan"},
+                                   {"oxford", "Oxford"}}) {
+    md += realism_values(label + " real", x[key]["real"]);
+    md += realism_values(label + " simulated", x[key]["simulated"]);
+    md += realism_values(label + " naive", x[key]["naive_map_as_radar"]);
+  }
+  return md;
 }
 
 // The table, generated from the report (never typed by hand).
@@ -65,6 +126,7 @@ std::string markdown_table(const nlohmann::json& r) {
   md += row("", "naive: map as radar", r["oxford"]["naive_vs_real"]);
   md += row("real vs real", "Oxford scans 0-4 vs 5-10", r["real_vs_real"]["oxford_first5_vs_rest"]);
   md += row("real vs real", "Oxford vs MulRan", r["real_vs_real"]["oxford_vs_mulran"]);
+  if (r.contains("realism")) md += realism_tables(r);
   return md;
 }
 

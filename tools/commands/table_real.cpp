@@ -209,6 +209,9 @@ int run_table_real(const TableRealArgs& args) {
   }
   for (const std::string& w : args.weights) inputs.push_back(w);
   std::vector<Block> blocks = make_blocks(args);
+  if (args.check_ground_truth)
+    for (RealScanSet& p : places)
+      p.ground_truth["per_scan_map_correlation_check"] = check_poses_by_map_correlation(p);
 
   nlohmann::json report;
   report["sim_params"] = datasets::to_json(sim_params);

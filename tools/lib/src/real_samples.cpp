@@ -136,6 +136,17 @@ RealScanSet load_real_sequence(const fs::path& dir, int max_frames) {
   return set;
 }
 
+nlohmann::json check_poses_by_map_correlation(const RealScanSet& set) {
+  nlohmann::json per_scan = nlohmann::json::array();
+  for (std::size_t i = 0; i < set.scans.size(); ++i) {
+    const auto a = datasets::align_scan_to_map(set.scans[i], set.map, set.map_info, set.poses[i]);
+    per_scan.push_back({{"refine_offset", pose_json(a.offset)},
+                        {"zncc_at_pose", a.zncc_start},
+                        {"zncc_refined", a.zncc}});
+  }
+  return per_scan;
+}
+
 std::vector<datasets::PolarScan> simulate_at_poses(const RealScanSet& set,
                                                    const datasets::RadarSimParams& params,
                                                    uint64_t seed) {

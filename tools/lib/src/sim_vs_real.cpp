@@ -4,6 +4,7 @@
 
 #include "rall/core/map_crop.hpp"
 #include "rall/datasets/polar_to_cartesian.hpp"
+#include "rall/datasets/radar_realism_stats.hpp"
 #include "rall/datasets/radar_simulator.hpp"
 #include "rall/datasets/radar_texture_stats.hpp"
 #include "rall/tools/real_samples.hpp"
@@ -57,6 +58,20 @@ nlohmann::json compare_block(const Side& real, const Side& sim, const Side& naiv
   return j;
 }
 
+nlohmann::json realism_block(const Side& real, const Side& sim, const Side& naive,
+                             const cv::Mat& map, const datasets::RealismThresholds& thresholds) {
+  const auto real_stats = datasets::compute_realism_stats(real.scans, map, real.refs);
+  const auto sim_stats = datasets::compute_realism_stats(sim.scans, map, sim.refs);
+  const auto naive_stats = datasets::compute_realism_stats(naive.scans, map, naive.refs);
+  return {{"real", datasets::to_json(real_stats)},
+          {"simulated", datasets::to_json(sim_stats)},
+          {"naive_map_as_radar", datasets::to_json(naive_stats)},
+          {"simulated_vs_real",
+           datasets::to_json(datasets::compare_realism(real_stats, sim_stats, thresholds))},
+          {"naive_vs_real",
+           datasets::to_json(datasets::compare_realism(real_stats, naive_stats, thresholds))}};
+}
+
 // Real scans, the poses where they were taken, simulated and naive scans at those poses.
 struct Block {
   Side real, sim, naive;
@@ -95,7 +110,9 @@ Block build_block(const RealScanSet& set, const SimVsRealOptions& options) {
 
 SimVsRealResult compare_sim_with_real(const SimVsRealOptions& options) {
   const datasets::TextureThresholds thresholds;
+  const datasets::RealismThresholds realism_thresholds;
   SimVsRealResult result;
+  result.report["realism"]["thresholds"] = datasets::to_json(realism_thresholds);
   result.report["thresholds"] = datasets::to_json(thresholds);
   result.report["sim_params"] = datasets::to_json(options.params);
   result.report["sim_seed"] = options.seed;
@@ -103,11 +120,17 @@ SimVsRealResult compare_sim_with_real(const SimVsRealOptions& options) {
                              {"occupied_radius_m", kOccupiedRadiusM}};
   std::vector<cv::Mat> rows;
   std::vector<datasets::PolarScan> mulran_real, oxford_real;
+  std::vector<datasets::MapReference> oxford_refs;
+  cv::Mat oxford_map;
   for (const RealScanSet& set :
        {load_mulran_sample(options.data), load_robotcar_sample(options.data)}) {
     const bool mulran = set.dataset == "MulRan";
     (mulran ? mulran_real : oxford_real) = set.scans;
     Block b = build_block(set, options);
+    if (!mulran) {
+      oxford_refs = b.real.refs;
+      oxford_map = set.map;
+    }
     nlohmann::json j = compare_block(b.real, b.sim, b.naive, thresholds);
     j["sensor"] = set.sensor.name;
     if (!mulran) j["scans"] = set.scans.size();
@@ -117,6 +140,8 @@ SimVsRealResult compare_sim_with_real(const SimVsRealOptions& options) {
     place.erase("uncertainty_deg");
     j["place"] = place;
     result.report[mulran ? "mulran" : "oxford"] = j;
+    result.report["realism"][mulran ? "mulran" : "oxford"] =
+        realism_block(b.real, b.sim, b.naive, set.map, realism_thresholds);
     rows.push_back(b.row);
   }
   {  // How far apart real radar is from real radar: the scale the thresholds were set on.
@@ -130,6 +155,27 @@ SimVsRealResult compare_sim_with_real(const SimVsRealOptions& options) {
         datasets::compute_texture_stats(oxford_real, window),
         datasets::compute_texture_stats(mulran_real, window), thresholds));
   }
+  {  // The realism statistics' scale, real against real (across sensors without the maps).
+    auto split = [](const auto& v, std::size_t a, std::size_t b) {
+      return std::vector<typename std::decay_t<decltype(v)>::value_type>(v.begin() + a,
+                                                                         v.begin() + b);
+    };
+    const std::size_t n = oxford_real.size();
+    const cv::Mat no_map;
+    auto& rr = result.report["realism"]["real_vs_real"];
+    rr["oxford_first5_vs_rest"] = datasets::to_json(datasets::compare_realism(
+        datasets::compute_realism_stats(split(oxford_real, 0, 5), oxford_map,
+                                        split(oxford_refs, 0, 5)),
+        datasets::compute_realism_stats(split(oxford_real, 5, n), oxford_map,
+                                        split(oxford_refs, 5, n)),
+        realism_thresholds));
+    rr["oxford_vs_mulran"] = datasets::to_json(datasets::compare_realism(
+        datasets::compute_realism_stats(oxford_real, no_map, {}),
+        datasets::compute_realism_stats(mulran_real, no_map, {}), realism_thresholds));
+  }
+  result.report["realism_all_pass"] =
+      result.report["realism"]["mulran"]["simulated_vs_real"]["pass"]["all"].get<bool>() &&
+      result.report["realism"]["oxford"]["simulated_vs_real"]["pass"]["all"].get<bool>();
   result.report["all_pass"] =
       result.report["mulran"]["simulated_vs_real"]["pass"]["all"].get<bool>() &&
       result.report["oxford"]["simulated_vs_real"]["pass"]["all"].get<bool>();

@@ -42,6 +42,11 @@ RealScanSet load_mulran_sample(const std::filesystem::path& data);
 // its own GT.
 RealScanSet load_real_sequence(const std::filesystem::path& dir, int max_frames);
 
+// A check of the poses, not a correction: per scan, where map correlation would move it
+// (refine_offset x, y, theta in the pose's frame, on the alignment's 0.5 m / 1.5 deg grid) and
+// the correlation before and after. Slow (a grid search per scan).
+nlohmann::json check_poses_by_map_correlation(const RealScanSet& set);
+
 // The simulator's scans at the set's poses (scan i as frame i, 0.25 s apart), on a world built
 // from the set's map and edited along its world_route.
 std::vector<datasets::PolarScan> simulate_at_poses(const RealScanSet& set,
