@@ -36,8 +36,10 @@ if [ "$lane" = 1 ]; then
   arm filter-augment "$runs/quick-k-strongest.json" "$warm" full --augment both
   arm filter-augment-slow-radar "$runs/quick-k-strongest.json" "$warm" full --augment both \
     --radar-lr-scale 0.1
+  arm augment-artefacts "$runs/quick.json" "$warm" full --augment artefacts
 else
   arm augment "$runs/quick.json" "$warm" full --augment both
   arm control "$runs/quick.json" "$warm" full
   arm official-filter-augment "$runs/quick-k-strongest.json" "$official" embeddings --augment both
+  arm augment-sim-params "$runs/quick.json" "$warm" full --augment sim_params
 fi

@@ -1,6 +1,7 @@
 #include "rall/datasets/radar_map_alignment.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
 
@@ -65,6 +66,55 @@ AlignmentResult align_scan_to_map(const PolarScan& scan, const cv::Mat& map,
           best.offset = offset;
         }
       }
+  return best;
+}
+
+std::vector<core::Pose2> move_chain(const std::vector<core::Pose2>& chain, const core::Pose2& d) {
+  std::vector<core::Pose2> out;
+  const core::Pose2 first = core::compose(chain.at(0), d);
+  for (const core::Pose2& p : chain) out.push_back(core::compose(first, core::between(chain[0], p)));
+  return out;
+}
+
+AlignmentResult align_chain_to_map(const std::vector<PolarScan>& scans, const cv::Mat& map,
+                                   const core::MapInfo& info,
+                                   const std::vector<core::Pose2>& chain,
+                                   const AlignmentSearch& search) {
+  if (scans.empty() || scans.size() != chain.size())
+    throw std::invalid_argument("align_chain_to_map: one pose per scan, at least one");
+  std::vector<cv::Mat> radar;
+  for (const PolarScan& s : scans) radar.push_back(alignment_scan_image(s, search));
+  auto score = [&](const core::Pose2& d) {
+    const std::vector<core::Pose2> moved = move_chain(chain, d);
+    double sum = 0.0;
+    for (std::size_t i = 0; i < radar.size(); ++i)
+      sum += zncc(radar[i], alignment_map_image(map, info, moved[i], search));
+    return sum / static_cast<double>(radar.size());
+  };
+  AlignmentResult best;
+  best.pose = chain[0];
+  best.zncc = best.zncc_start = score({});
+  auto grid = [&](const core::Pose2& centre, double range_m, double step_m, double range_deg,
+                  double step_deg) {
+    const int nxy = static_cast<int>(std::floor(range_m / step_m + 1e-9));
+    const int nth = static_cast<int>(std::floor(range_deg / step_deg + 1e-9));
+    AlignmentResult found = best;
+    for (int it = -nth; it <= nth; ++it)
+      for (int ix = -nxy; ix <= nxy; ++ix)
+        for (int iy = -nxy; iy <= nxy; ++iy) {
+          const core::Pose2 d{centre.x + ix * step_m, centre.y + iy * step_m,
+                              centre.theta + it * step_deg * M_PI / 180.0};
+          const double s = score(d);
+          if (s > found.zncc) {
+            found.zncc = s;
+            found.offset = d;
+          }
+        }
+    best = found;
+  };
+  grid({}, search.range_m, search.step_m, search.range_deg, search.step_deg);
+  grid(best.offset, search.step_m, search.step_m / 4, search.step_deg, search.step_deg / 4);
+  best.pose = core::compose(chain[0], best.offset);
   return best;
 }
 

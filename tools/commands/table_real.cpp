@@ -128,18 +128,22 @@ SourceResult measure_scans(Method& m, const RealScanSet& set,
                                        scan, core::model_map_crop(set.map, set.map_info,
                                                                   set.poses[s], config))
                                  : 0.0;
-    std::vector<OffsetErrorXyt> errors;
+    // One call per scan: the network embeds the scan once for all its offsets.
+    std::vector<core::Pose2> estimates(offsets[s].size()), priors;
+    std::vector<cv::Mat> crops;
     for (const core::Pose2& d : offsets[s]) {
-      core::Pose2 estimate;
-      if (m.model) {
-        const core::Pose2 prior = core::prior_for_offset(set.poses[s], d);
-        estimate = m.model
-                       ->measure(scan, core::model_map_crop(set.map, set.map_info, prior, config),
-                                 prior)
-                       .mean;
-      }
-      errors.push_back({estimate.x - d.x, estimate.y - d.y,
-                        core::wrap_angle(estimate.theta - d.theta) * kRadToDeg});
+      priors.push_back(core::prior_for_offset(set.poses[s], d));
+      crops.push_back(core::model_map_crop(set.map, set.map_info, priors.back(), config));
+    }
+    if (m.model) {
+      const auto measured = m.model->measure_crops(scan, crops, priors, false);
+      for (std::size_t k = 0; k < measured.size(); ++k) estimates[k] = measured[k].mean;
+    }
+    std::vector<OffsetErrorXyt> errors;
+    for (std::size_t k = 0; k < offsets[s].size(); ++k) {
+      const core::Pose2& d = offsets[s][k];
+      errors.push_back({estimates[k].x - d.x, estimates[k].y - d.y,
+                        core::wrap_angle(estimates[k].theta - d.theta) * kRadToDeg});
     }
     r.errors.push_back(std::move(errors));
   }

@@ -144,7 +144,12 @@ nlohmann::json check_poses_by_map_correlation(const RealScanSet& set) {
                         {"zncc_at_pose", a.zncc_start},
                         {"zncc_refined", a.zncc}});
   }
-  return per_scan;
+  const auto chain = datasets::align_chain_to_map(set.scans, set.map, set.map_info, set.poses);
+  return {{"per_scan", per_scan},
+          {"whole_set_as_one_body",
+           {{"refine_offset", pose_json(chain.offset)},
+            {"mean_zncc_at_poses", chain.zncc_start},
+            {"mean_zncc_refined", chain.zncc}}}};
 }
 
 std::vector<datasets::PolarScan> simulate_at_poses(const RealScanSet& set,

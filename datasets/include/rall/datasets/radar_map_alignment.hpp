@@ -2,6 +2,8 @@
 // Where a real scan sits on a map: GT poses of the release and of the radar samples are a few
 // metres and degrees apart (other drives, other clocks), so comparisons that score a scan
 // against the map first refine the pose by a correlation search.
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 #include "rall/core/map_info.hpp"
@@ -32,6 +34,18 @@ struct AlignmentResult {
 AlignmentResult align_scan_to_map(const PolarScan& scan, const cv::Mat& map,
                                   const core::MapInfo& info, const core::Pose2& start,
                                   const AlignmentSearch& search = {});
+
+// Several scans whose relative poses are known (a chain from odometry) placed as one rigid
+// body: the offset d applied to chain[0] (chain[0] ⊕ d, the others keeping their poses relative
+// to it) that maximises the mean correlation over all scans, on the search grid and then on a
+// grid of a quarter of its steps around the best. pose is chain[0] moved; zncc the mean.
+// Throws std::invalid_argument on an empty chain or a size mismatch.
+AlignmentResult align_chain_to_map(const std::vector<PolarScan>& scans, const cv::Mat& map,
+                                   const core::MapInfo& info,
+                                   const std::vector<core::Pose2>& chain,
+                                   const AlignmentSearch& search = {});
+// The chain moved by the offset d of chain[0], as align_chain_to_map applies it.
+std::vector<core::Pose2> move_chain(const std::vector<core::Pose2>& chain, const core::Pose2& d);
 
 // The blurred cartesian images the search correlates, for pictures and tests.
 cv::Mat alignment_scan_image(const PolarScan& scan, const AlignmentSearch& search);

@@ -44,7 +44,8 @@ RealScanSet load_real_sequence(const std::filesystem::path& dir, int max_frames)
 
 // A check of the poses, not a correction: per scan, where map correlation would move it
 // (refine_offset x, y, theta in the pose's frame, on the alignment's 0.5 m / 1.5 deg grid) and
-// the correlation before and after. Slow (a grid search per scan).
+// the correlation before and after; and where it would move the whole set as one rigid body
+// (datasets::align_chain_to_map, down to 0.125 m / 0.375 deg). Slow (grid searches).
 nlohmann::json check_poses_by_map_correlation(const RealScanSet& set);
 
 // The simulator's scans at the set's poses (scan i as frame i, 0.25 s apart), on a world built
