@@ -40,3 +40,9 @@ add_test(NAME train_real_sample
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/train_real.sh $<TARGET_FILE:rall>
                  ${RALL_SHARED_DATA_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/train_real)
 set_tests_properties(train_real_sample PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# rall table real with the committed model: the real-radar figures against their baseline.
+add_test(NAME real_radar_regression
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/real_radar.sh $<TARGET_FILE:rall>
+                 ${RALL_SHARED_DATA_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/real_radar)
+set_tests_properties(real_radar_regression PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
