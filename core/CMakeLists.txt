@@ -41,6 +41,7 @@ add_library(rall_core_nn STATIC
   src/training/training_samples.cpp
   src/training/checkpoint.cpp
   src/training/trainer.cpp
+  src/training/optimizer.cpp
   src/tracking/kalman_tracker.cpp
   src/tracking/measurement_model.cpp
   src/tracking/offset_search.cpp

@@ -34,18 +34,17 @@ cv::Mat ModelScanImages::operator()(const Sequence& sequence, std::size_t frame)
 }
 
 cv::Mat ModelScanImages::operator()(const PolarScan& scan) {
-  const PolarScan filtered =
-      apply_scan_filter(scan, config_.scan_filter, converter_.grid().res_m);
+  const PolarScan filtered = apply_scan_filter(scan, config_.scan_filter, converter_.grid().res_m);
   return core::area_downsample(converter_.convert(filtered), config_.image_px, factor_);
 }
 
 cv::Mat ModelScanImages::augmented(const Sequence& sequence, std::size_t frame,
                                    Augmentation augmentation, uint64_t key) {
   if (augmentation == Augmentation::kNone) return (*this)(sequence, frame);
-  PolarScan scan = uses_sim_params(augmentation)
-                       ? sequence.scan_rendered_with(
-                             frame, randomize_sim_params(sequence.sim_params(), key))
-                       : sequence.scan(frame);
+  PolarScan scan =
+      uses_sim_params(augmentation)
+          ? sequence.scan_rendered_with(frame, randomize_sim_params(sequence.sim_params(), key))
+          : sequence.scan(frame);
   if (uses_artefacts(augmentation)) scan = augment_artefacts(scan, key);
   return (*this)(scan);
 }

@@ -72,13 +72,13 @@ AlignmentResult align_scan_to_map(const PolarScan& scan, const cv::Mat& map,
 std::vector<core::Pose2> move_chain(const std::vector<core::Pose2>& chain, const core::Pose2& d) {
   std::vector<core::Pose2> out;
   const core::Pose2 first = core::compose(chain.at(0), d);
-  for (const core::Pose2& p : chain) out.push_back(core::compose(first, core::between(chain[0], p)));
+  for (const core::Pose2& p : chain)
+    out.push_back(core::compose(first, core::between(chain[0], p)));
   return out;
 }
 
 AlignmentResult align_chain_to_map(const std::vector<PolarScan>& scans, const cv::Mat& map,
-                                   const core::MapInfo& info,
-                                   const std::vector<core::Pose2>& chain,
+                                   const core::MapInfo& info, const std::vector<core::Pose2>& chain,
                                    const AlignmentSearch& search) {
   if (scans.empty() || scans.size() != chain.size())
     throw std::invalid_argument("align_chain_to_map: one pose per scan, at least one");

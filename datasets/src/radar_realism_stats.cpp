@@ -27,7 +27,8 @@ double wall_continuity(const PolarScan& scan) {
   core::ScanFilterConfig filter;
   filter.kind = core::ScanFilter::kKStrongest;
   const cv::Mat kept = apply_scan_filter(scan, filter).intensities;
-  const int reach = std::max(1, static_cast<int>(std::lround(kContinuityRangeM / scan.range_res_m)));
+  const int reach =
+      std::max(1, static_cast<int>(std::lround(kContinuityRangeM / scan.range_res_m)));
   long long returns = 0, continued = 0;
   for (int a = 0; a < kept.rows; ++a) {
     const uint8_t* row = kept.ptr<uint8_t>(a);
@@ -46,7 +47,8 @@ double wall_continuity(const PolarScan& scan) {
 
 double azimuth_hf_power(const PolarScan& scan) {
   const int first = static_cast<int>(kSpectrumMinRangeM / scan.range_res_m);
-  const int last = std::min(scan.bin_count(), static_cast<int>(kSpectrumMaxRangeM / scan.range_res_m));
+  const int last =
+      std::min(scan.bin_count(), static_cast<int>(kSpectrumMaxRangeM / scan.range_res_m));
   if (last <= first) return 0.0;
   cv::Mat columns;
   scan.intensities.colRange(first, last).convertTo(columns, CV_32F);
@@ -70,14 +72,16 @@ double azimuth_hf_power(const PolarScan& scan) {
 
 double near_ring_ratio(const PolarScan& scan) {
   const int ring = std::max(1, static_cast<int>(kRingM / scan.range_res_m));
-  const int reference = std::min(scan.bin_count(), static_cast<int>(kRingReferenceM / scan.range_res_m));
+  const int reference =
+      std::min(scan.bin_count(), static_cast<int>(kRingReferenceM / scan.range_res_m));
   const double inner = cv::mean(scan.intensities.colRange(0, ring))[0];
   const double outer = cv::mean(scan.intensities.colRange(ring, reference))[0];
   return inner / std::max(outer, 1e-9);
 }
 
-std::array<double, kMapZnccRingEdgesM.size() - 1> map_zncc(const PolarScan& scan, const cv::Mat& map,
-                                                          const MapReference& ref) {
+std::array<double, kMapZnccRingEdgesM.size() - 1> map_zncc(const PolarScan& scan,
+                                                           const cv::Mat& map,
+                                                           const MapReference& ref) {
   CartesianGrid grid;
   grid.size_px = kCartesianPx;
   grid.res_m = kCartesianResM;
@@ -92,8 +96,8 @@ std::array<double, kMapZnccRingEdgesM.size() - 1> map_zncc(const PolarScan& scan
     std::vector<float> a, b;
     for (int y = 0; y < kCartesianPx; ++y)
       for (int x = 0; x < kCartesianPx; ++x) {
-        const double rho = kCartesianResM * std::hypot(x + 0.5 - kCartesianPx / 2.0,
-                                                       y + 0.5 - kCartesianPx / 2.0);
+        const double rho =
+            kCartesianResM * std::hypot(x + 0.5 - kCartesianPx / 2.0, y + 0.5 - kCartesianPx / 2.0);
         if (rho < kMapZnccRingEdgesM[r] || rho >= kMapZnccRingEdgesM[r + 1]) continue;
         a.push_back(radar.at<float>(y, x));
         b.push_back(crop.at<float>(y, x));
@@ -136,8 +140,9 @@ RealismComparison compare_realism(const RadarRealismStats& real, const RadarReal
   c.azimuth_hf_power_abs_diff = std::abs(real.azimuth_hf_power - other.azimuth_hf_power);
   if (real.has_map && other.has_map)
     for (std::size_t r = 0; r < real.map_zncc_by_range.size(); ++r)
-      c.map_zncc_max_abs_diff = std::max(
-          c.map_zncc_max_abs_diff, std::abs(real.map_zncc_by_range[r] - other.map_zncc_by_range[r]));
+      c.map_zncc_max_abs_diff =
+          std::max(c.map_zncc_max_abs_diff,
+                   std::abs(real.map_zncc_by_range[r] - other.map_zncc_by_range[r]));
   const double a = std::max(real.near_ring_ratio, 1e-3), b = std::max(other.near_ring_ratio, 1e-3);
   c.near_ring_ratio = std::max(a / b, b / a);
   c.continuity_ok = c.wall_continuity_abs_diff <= t.wall_continuity_abs_max;

@@ -19,7 +19,8 @@ uint8_t clamp_level(double v) {
 }
 
 int uniform_int(SimRandom& rng, int lo, int hi) {  // [lo, hi]
-  return lo + static_cast<int>(std::min<double>(hi - lo, std::floor(rng.uniform() * (hi - lo + 1))));
+  return lo +
+         static_cast<int>(std::min<double>(hi - lo, std::floor(rng.uniform() * (hi - lo + 1))));
 }
 
 void raise_to(uint8_t& bin, double level) {
@@ -82,10 +83,14 @@ void add_clutter_blobs(cv::Mat& img, SimRandom& rng, const ArtefactRanges& r, do
 
 std::string augmentation_name(Augmentation a) {
   switch (a) {
-    case Augmentation::kArtefacts: return "artefacts";
-    case Augmentation::kSimParams: return "sim_params";
-    case Augmentation::kBoth: return "both";
-    default: return "none";
+    case Augmentation::kArtefacts:
+      return "artefacts";
+    case Augmentation::kSimParams:
+      return "sim_params";
+    case Augmentation::kBoth:
+      return "both";
+    default:
+      return "none";
   }
 }
 

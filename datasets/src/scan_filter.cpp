@@ -13,8 +13,8 @@ PolarScan apply_scan_filter(const PolarScan& scan, const core::ScanFilterConfig&
   // A new buffer: assigning zeros() to the shared copy would write into the caller's scan.
   out.intensities = cv::Mat(scan.intensities.size(), CV_8UC1, cv::Scalar(0));
   // Bin j's centre is (j + 0.5) * res: the first bin beyond min_range_m.
-  const int first_bin = std::max(
-      0, static_cast<int>(std::ceil(filter.min_range_m / scan.range_res_m - 0.5 - 1e-9)));
+  const int first_bin =
+      std::max(0, static_cast<int>(std::ceil(filter.min_range_m / scan.range_res_m - 0.5 - 1e-9)));
   const int half = static_cast<int>(std::floor(0.5 * sample_spacing_m / scan.range_res_m));
   const int last = scan.intensities.cols - 1;
   std::vector<int> candidates;

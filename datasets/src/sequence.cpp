@@ -111,7 +111,8 @@ Sequence Sequence::open(const fs::path& dir) {
     if (d.radar_source == "simulated" && radar.size() < first + n) {
       radar.clear();
       for (const int64_t stamp : read_mulran_global_pose(gt_path, std::nullopt).stamps_ns)
-        radar.emplace_back(stamp, root / "sensor_data/radar/polar" / (std::to_string(stamp) + ".png"));
+        radar.emplace_back(stamp,
+                           root / "sensor_data/radar/polar" / (std::to_string(stamp) + ".png"));
     }
   }
 
@@ -234,8 +235,7 @@ void Sequence::prepare_on_demand() const {
   od->params = sim_params_from_json(*description_.sim_params);
   od->route = read_pose2_file(resolve(dir_, description_.sim_route));
   const cv::Mat vegetation = load_vegetation_mask(
-      description_.sim_vegetation.empty() ? fs::path()
-                                          : resolve(dir_, description_.sim_vegetation),
+      description_.sim_vegetation.empty() ? fs::path() : resolve(dir_, description_.sim_vegetation),
       od->map);
   od->world = std::make_unique<SimWorld>(od->map, od->info, od->route, od->params,
                                          *description_.sim_seed, vegetation);

@@ -73,7 +73,8 @@ TEST(ScanFilter, ModelImagesOfARealScanKeepItsStrongestReturns) {
 
 TEST(ScanAugmentation, IsDeterministicPerKeyAndChangesTheScan) {
   const PolarScan s = ramp_scan(400, 600);
-  const PolarScan a = augment_artefacts(s, 7), b = augment_artefacts(s, 7), c = augment_artefacts(s, 8);
+  const PolarScan a = augment_artefacts(s, 7), b = augment_artefacts(s, 7),
+                  c = augment_artefacts(s, 8);
   EXPECT_EQ(cv::norm(a.intensities, b.intensities, cv::NORM_INF), 0);
   EXPECT_GT(cv::norm(a.intensities, c.intensities, cv::NORM_L1), 0);
   EXPECT_GT(cv::norm(a.intensities, s.intensities, cv::NORM_L1), 0);

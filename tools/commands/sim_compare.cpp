@@ -84,8 +84,8 @@ std::string realism_tables(const nlohmann::json& r) {
                 t["azimuth_hf_power_abs_max"].get<double>(), t["map_zncc_abs_max"].get<double>(),
                 t["near_ring_ratio_max"].get<double>());
   md += buf;
-  for (const auto& [key, label] : {std::pair<std::string, std::string>{"mulran", "MulRan"},
-                                   {"oxford", "Oxford"}}) {
+  for (const auto& [key, label] :
+       {std::pair<std::string, std::string>{"mulran", "MulRan"}, {"oxford", "Oxford"}}) {
     md += realism_row(label, "simulated", x[key]["simulated_vs_real"]);
     md += realism_row("", "naive: map as radar", x[key]["naive_vs_real"]);
   }
@@ -93,10 +93,11 @@ std::string realism_tables(const nlohmann::json& r) {
                     x["real_vs_real"]["oxford_first5_vs_rest"]);
   md += realism_row("real vs real", "Oxford vs MulRan (no map)",
                     x["real_vs_real"]["oxford_vs_mulran"]);
-  md += "\n| radar | wall continuity | azimuth HF power | map ZNCC at 2.5-15 / 15-30 / 30-45 / "
-        "45-64 m | near-ring ratio |\n|---|---|---|---|---|\n";
-  for (const auto& [key, label] : {std::pair<std::string, std::string>{"mulran", "MulRan"},
-                                   {"oxford", "Oxford"}}) {
+  md +=
+      "\n| radar | wall continuity | azimuth HF power | map ZNCC at 2.5-15 / 15-30 / 30-45 / "
+      "45-64 m | near-ring ratio |\n|---|---|---|---|---|\n";
+  for (const auto& [key, label] :
+       {std::pair<std::string, std::string>{"mulran", "MulRan"}, {"oxford", "Oxford"}}) {
     md += realism_values(label + " real", x[key]["real"]);
     md += realism_values(label + " simulated", x[key]["simulated"]);
     md += realism_values(label + " naive", x[key]["naive_map_as_radar"]);

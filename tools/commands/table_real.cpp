@@ -7,10 +7,10 @@
 #include <map>
 #include <memory>
 
+#include <opencv2/imgproc.hpp>
 #include "commands/commands.hpp"
 #include "rall/core/model_inputs.hpp"
 #include "rall/core/tracking/measurement_model.hpp"
-#include <opencv2/imgproc.hpp>
 
 #include "rall/datasets/model_scan.hpp"
 #include "rall/datasets/png_file.hpp"
@@ -124,10 +124,10 @@ SourceResult measure_scans(Method& m, const RealScanSet& set,
   datasets::ModelScanImages images(config, set.map_info.res_m);
   for (std::size_t s = 0; s < scans.size(); ++s) {
     const cv::Mat scan = images(scans[s]);
-    r.correlation_sum += m.model ? m.model->embedding_correlation(
-                                       scan, core::model_map_crop(set.map, set.map_info,
-                                                                  set.poses[s], config))
-                                 : 0.0;
+    r.correlation_sum +=
+        m.model ? m.model->embedding_correlation(
+                      scan, core::model_map_crop(set.map, set.map_info, set.poses[s], config))
+                : 0.0;
     // One call per scan: the network embeds the scan once for all its offsets.
     std::vector<core::Pose2> estimates(offsets[s].size()), priors;
     std::vector<cv::Mat> crops;
@@ -180,12 +180,13 @@ cv::Mat inputs_picture(const std::vector<Block>& blocks, const std::vector<RealS
       datasets::ModelScanImages images(c, set.map_info.res_m);
       const std::string filter = core::scan_filter_name(c.scan_filter.kind);
       cv::Mat row;
-      cv::hconcat(std::vector<cv::Mat>{
-                      labelled_tile(core::model_map_crop(set.map, set.map_info, set.poses[0], c),
-                                    set.name + ": map"),
-                      labelled_tile(images(set.scans[0]), "real, filter " + filter),
-                      labelled_tile(images(simulated[p][0]), "simulated, filter " + filter)},
-                  row);
+      cv::hconcat(
+          std::vector<cv::Mat>{
+              labelled_tile(core::model_map_crop(set.map, set.map_info, set.poses[0], c),
+                            set.name + ": map"),
+              labelled_tile(images(set.scans[0]), "real, filter " + filter),
+              labelled_tile(images(simulated[p][0]), "simulated, filter " + filter)},
+          row);
       if (!rows.empty() && row.cols != rows[0].cols) continue;  // one tile size per picture
       rows.push_back(row);
     }
@@ -245,31 +246,33 @@ int run_table_real(const TableRealArgs& args) {
         const SourceResult real = measure_scans(m, set, set.scans, offsets);
         const SourceResult sim = measure_scans(m, set, simulated[p], offsets);
         const double n = static_cast<double>(set.scans.size());
-        nlohmann::json row = {{"method", m.label},
-                              {"kind", kind_name(m.kind)},
-                              {"real", offset_error_stats(real.errors, args.seed)},
-                              {"simulated", offset_error_stats(sim.errors, args.seed)},
-                              {"embedding_correlation",
-                               {{"real", real.correlation_sum / n},
-                                {"simulated", sim.correlation_sum / n}}}};
+        nlohmann::json row = {
+            {"method", m.label},
+            {"kind", kind_name(m.kind)},
+            {"real", offset_error_stats(real.errors, args.seed)},
+            {"simulated", offset_error_stats(sim.errors, args.seed)},
+            {"embedding_correlation",
+             {{"real", real.correlation_sum / n}, {"simulated", sim.correlation_sum / n}}}};
         row["real"]["radar_source"] = "real";
         row["simulated"]["radar_source"] = "simulated";
-        if (m.model) row["scan_filter"] = core::scan_filter_name(m.model->config().scan_filter.kind);
+        if (m.model)
+          row["scan_filter"] = core::scan_filter_name(m.model->config().scan_filter.kind);
         if (!m.weights.empty()) row["weights"] = m.weights.string();
         jp["rows"].push_back(row);
         if (!args.quiet)
-          std::fprintf(stderr, "table real: ±%.0f m %s %-28s real y %.2f m θ %.2f°  (%.0f s)\n",
-                       block.config.offset_range_m, set.name.c_str(), m.label.c_str(),
-                       row["real"]["mean_abs_y_m"].get<double>(),
-                       row["real"]["mean_abs_theta_deg"].get<double>(),
-                       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                           .count());
+          std::fprintf(
+              stderr, "table real: ±%.0f m %s %-28s real y %.2f m θ %.2f°  (%.0f s)\n",
+              block.config.offset_range_m, set.name.c_str(), m.label.c_str(),
+              row["real"]["mean_abs_y_m"].get<double>(),
+              row["real"]["mean_abs_theta_deg"].get<double>(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
       }
       jb["places"].push_back(jp);
     }
     report["blocks"].push_back(jb);
   }
-  report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report["seconds"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report["provenance"] = make_provenance(inputs, "real");
   report["provenance"]["note"] =
       "rows carry real and simulated statistics side by side; radar_source is per statistic";

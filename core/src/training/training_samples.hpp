@@ -26,7 +26,7 @@ Pose2 random_offset(SampleRandom& random, const ModelConfig& config, double frac
 
 struct OffsetSample {
   int frame = 0;
-  Pose2 offset;  // the d with prior ⊞ d = GT
+  Pose2 offset;      // the d with prior ⊞ d = GT
   uint64_t key = 0;  // the sample's augmentation draw (training samples only)
 };
 

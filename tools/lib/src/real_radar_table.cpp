@@ -63,17 +63,18 @@ void write_gate(std::ostringstream& md, const nlohmann::json& place) {
   for (const auto& r : place.at("rows")) {
     if (r.at("kind") != "network") continue;
     const auto& m = r.at("real");
-    const double y = m.at("mean_abs_y_m").get<double>(), t = m.at("mean_abs_theta_deg").get<double>();
+    const double y = m.at("mean_abs_y_m").get<double>(),
+                 t = m.at("mean_abs_theta_deg").get<double>();
     const double ym = mad->at("real").at("mean_abs_y_m").get<double>();
     const double tm = mad->at("real").at("mean_abs_theta_deg").get<double>();
     const double yz = zero->at("real").at("mean_abs_y_m").get<double>();
     const double tz = zero->at("real").at("mean_abs_theta_deg").get<double>();
     const bool pass = y <= 0.6 * ym && t <= 0.6 * tm && y <= 0.5 * yz && t <= 0.5 * tz;
-    md << "- `" << r.at("method").get<std::string>() << "`: y " << fixed(y, 2) << " m = "
-       << fixed(y / ym, 2) << "x MAD, " << fixed(y / yz, 2) << "x zero; θ " << fixed(t, 2)
-       << "° = " << fixed(t / tm, 2) << "x MAD, " << fixed(t / tz, 2)
-       << "x zero (goal: <= 0.6x MAD and <= 0.5x zero in both): **"
-       << (pass ? "met" : "not met") << "**\n";
+    md << "- `" << r.at("method").get<std::string>() << "`: y " << fixed(y, 2)
+       << " m = " << fixed(y / ym, 2) << "x MAD, " << fixed(y / yz, 2) << "x zero; θ "
+       << fixed(t, 2) << "° = " << fixed(t / tm, 2) << "x MAD, " << fixed(t / tz, 2)
+       << "x zero (goal: <= 0.6x MAD and <= 0.5x zero in both): **" << (pass ? "met" : "not met")
+       << "**\n";
   }
 }
 
@@ -140,9 +141,9 @@ std::string real_radar_markdown(const nlohmann::json& report) {
     md << "\n## Offsets within ±" << fixed(block.at("range_m").get<double>(), 0) << " m / ±"
        << fixed(block.at("range_deg").get<double>(), 0) << "°\n";
     for (const auto& place : block.at("places")) {
-      md << "\n### " << place.at("name").get<std::string>() << " ("
-         << place.at("scans").get<int>() << " scans × " << place.at("offsets_per_scan").get<int>()
-         << " offsets; " << place.at("sensor").get<std::string>() << ")\n\n"
+      md << "\n### " << place.at("name").get<std::string>() << " (" << place.at("scans").get<int>()
+         << " scans × " << place.at("offsets_per_scan").get<int>() << " offsets; "
+         << place.at("sensor").get<std::string>() << ")\n\n"
          << "Ground truth: " << place.at("ground_truth").at("method").get<std::string>();
       if (place.at("ground_truth").contains("uncertainty_m"))
         md << " (about ±" << fixed(place["ground_truth"]["uncertainty_m"].get<double>(), 1)

@@ -6,9 +6,9 @@
 #include "rall/datasets/mulran_radar.hpp"
 #include "rall/datasets/pose_file.hpp"
 #include "rall/datasets/radar_map_alignment.hpp"
+#include "rall/datasets/radar_simulator.hpp"
 #include "rall/datasets/robotcar_odometry.hpp"
 #include "rall/datasets/robotcar_radar.hpp"
-#include "rall/datasets/radar_simulator.hpp"
 #include "rall/datasets/sequence.hpp"
 #include "rall/datasets/sim_world.hpp"
 #include "rall/metrics/input_error.hpp"
@@ -25,17 +25,28 @@ constexpr double kRefinedPoseUncertaintyM = 0.5;
 constexpr double kRefinedPoseUncertaintyDeg = 1.5;
 
 fs::path require(const fs::path& path) {
-  if (!fs::exists(path)) metrics::throw_input_error(path.string(), 0, "missing (real radar sample)");
+  if (!fs::exists(path))
+    metrics::throw_input_error(path.string(), 0, "missing (real radar sample)");
   return path;
 }
 
-void load_release_map(RealScanSet& set, const fs::path& release, const std::string& png,
-                      const std::array<double, 4>& abcd) {
+// A set on one of the release's maps, its world route the release GT file `gt_file`.
+RealScanSet release_set(const std::string& name, const std::string& dataset,
+                        const datasets::RadarSensor& sensor, const fs::path& data,
+                        const std::string& png, const std::array<double, 4>& abcd,
+                        const std::string& gt_file) {
+  RealScanSet set;
+  set.name = name;
+  set.dataset = dataset;
+  set.sensor = sensor;
+  const fs::path release = data / "rall-official";
   set.map_info.image = require(release / "maps" / png);
   set.map_info.res_m = 0.25;
   set.map_info.convention_abcd = abcd;
   set.map = core::load_map_image(set.map_info);
   set.inputs.push_back(set.map_info.image);
+  set.world_route = datasets::read_pose2_file(require(release / gt_file));
+  return set;
 }
 
 nlohmann::json pose_json(const core::Pose2& p) {
@@ -58,15 +69,10 @@ nlohmann::json refinement_json(const std::string& gt_file, int gt_line,
 }  // namespace
 
 RealScanSet load_robotcar_sample(const fs::path& data) {
-  RealScanSet set;
-  set.name = "robotcar-sample";
-  set.dataset = "RobotCar";
-  set.sensor = datasets::cts350x();
-  const fs::path release = data / "rall-official";
-  load_release_map(set, release, "oxford_laser_map.png", {-800, 1200, -500, 1500});
   const std::string gt_file = "gt_poses/RobotCar/pose_xy_02.txt";
   constexpr int kGtLine = 4379;
-  set.world_route = datasets::read_pose2_file(require(release / gt_file));
+  RealScanSet set = release_set("robotcar-sample", "RobotCar", datasets::cts350x(), data,
+                                "oxford_laser_map.png", {-800, 1200, -500, 1500}, gt_file);
   const fs::path sample = data / "robotcar-sample";
   std::vector<int64_t> stamps;
   for (const auto& file : datasets::list_robotcar_scans(require(sample / "radar"))) {
@@ -90,14 +96,9 @@ RealScanSet load_robotcar_sample(const fs::path& data) {
 }
 
 RealScanSet load_mulran_sample(const fs::path& data) {
-  RealScanSet set;
-  set.name = "mulran-sample";
-  set.dataset = "MulRan";
-  set.sensor = datasets::cir204h();
-  const fs::path release = data / "rall-official";
-  load_release_map(set, release, "laser_map_dcc.png", {-200, 600, -200, 600});
   const std::string gt_file = "gt_poses/MulRan/pose_dcc_01.txt";
-  set.world_route = datasets::read_pose2_file(require(release / gt_file));
+  RealScanSet set = release_set("mulran-sample", "MulRan", datasets::cir204h(), data,
+                                "laser_map_dcc.png", {-200, 600, -200, 600}, gt_file);
   const fs::path ray = require(data / "mulran-sample/ray/1564718976161407002.csv");
   set.inputs.push_back(ray);
   set.scans = {datasets::read_mulran_ray_csv(ray)};

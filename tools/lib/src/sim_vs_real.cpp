@@ -81,15 +81,13 @@ struct Block {
 
 Block build_block(const RealScanSet& set, const SimVsRealOptions& options) {
   Block b;
-  const cv::Mat occupied =
-      datasets::dilate_occupied(set.map, set.map_info.res_m, kOccupiedRadiusM);
+  const cv::Mat occupied = datasets::dilate_occupied(set.map, set.map_info.res_m, kOccupiedRadiusM);
   b.real.scans = set.scans;
   b.sim.scans = simulate_at_poses(set, options.params, options.seed);
   for (std::size_t i = 0; i < set.scans.size(); ++i) {
     const core::Pose2& pose = set.poses[i];
     const datasets::MapReference ref{occupied, set.map_info, pose};
-    b.naive.scans.push_back(
-        datasets::render_map_as_radar(set.map, set.map_info, set.sensor, pose));
+    b.naive.scans.push_back(datasets::render_map_as_radar(set.map, set.map_info, set.sensor, pose));
     b.real.refs.push_back(ref);
     b.sim.refs.push_back(ref);
     b.naive.refs.push_back(ref);

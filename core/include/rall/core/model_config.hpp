@@ -50,10 +50,10 @@ struct ModelConfig {
   bool use_mask_net = true;   // false: ablation A (no F_m)
   bool use_patch_net = true;  // false: ablation B (whole-image network)
   // Batch norm of the similarity network while training: "frozen" (running statistics, set once
-  // from a few training samples before the first step, then kept), "sample" (statistics over one sample's
-  // patches) or "batch" (over all patches of the batch). At inference it always uses the running
-  // statistics. Statistics over a sample's patches standardise every candidate channel within
-  // the sample, erasing the per-candidate level the softmin needs (core/README.md).
+  // from a few training samples before the first step, then kept), "sample" (statistics over one
+  // sample's patches) or "batch" (over all patches of the batch). At inference it always uses the
+  // running statistics. Statistics over a sample's patches standardise every candidate channel
+  // within the sample, erasing the per-candidate level the softmin needs (core/README.md).
   std::string patch_norm = "frozen";
   double l1_weight = 1.0;
   double l2_trans_weight = 1.0;

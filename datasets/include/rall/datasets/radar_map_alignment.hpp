@@ -41,8 +41,7 @@ AlignmentResult align_scan_to_map(const PolarScan& scan, const cv::Mat& map,
 // grid of a quarter of its steps around the best. pose is chain[0] moved; zncc the mean.
 // Throws std::invalid_argument on an empty chain or a size mismatch.
 AlignmentResult align_chain_to_map(const std::vector<PolarScan>& scans, const cv::Mat& map,
-                                   const core::MapInfo& info,
-                                   const std::vector<core::Pose2>& chain,
+                                   const core::MapInfo& info, const std::vector<core::Pose2>& chain,
                                    const AlignmentSearch& search = {});
 // The chain moved by the offset d of chain[0], as align_chain_to_map applies it.
 std::vector<core::Pose2> move_chain(const std::vector<core::Pose2>& chain, const core::Pose2& d);

@@ -48,7 +48,7 @@ RadarRealismStats compute_realism_stats(const std::vector<PolarScan>& scans, con
 struct RealismThresholds {
   double wall_continuity_abs_max = 0.10;
   double azimuth_hf_power_abs_max = 0.05;
-  double map_zncc_abs_max = 0.10;  // the largest difference over the rings
+  double map_zncc_abs_max = 0.10;    // the largest difference over the rings
   double near_ring_ratio_max = 2.0;  // max(a / b, b / a)
 };
 

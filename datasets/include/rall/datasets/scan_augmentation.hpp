@@ -31,22 +31,21 @@ inline bool uses_sim_params(Augmentation a) {
 // The artefact ranges, intensities in 8-bit levels (Navtech levels are 20 log10 of amplitude
 // counts, so one level is about 1 dB). Each artefact is drawn independently per sample.
 struct ArtefactRanges {
-  double gain_levels = 6.0;         // every non-zero bin + U(-g, g)
-  int max_range_arcs = 5;           // U{0..n} arcs, at the scan's strongest returns
+  double gain_levels = 6.0;  // every non-zero bin + U(-g, g)
+  int max_range_arcs = 5;    // U{0..n} arcs, at the scan's strongest returns
   double arc_halfwidth_min_deg = 2.0, arc_halfwidth_max_deg = 25.0;
   double arc_drop_min_levels = 10.0, arc_drop_max_levels = 25.0;  // below the return
-  double streak_prob_max = 0.02;    // per azimuth, U(0, max) per sample
+  double streak_prob_max = 0.02;  // per azimuth, U(0, max) per sample
   double streak_min_levels = 40.0, streak_max_levels = 75.0;
-  int max_clutter_blobs = 25;       // U{0..n} returns that no map holds
+  int max_clutter_blobs = 25;  // U{0..n} returns that no map holds
   double blob_min_levels = 60.0, blob_max_levels = 110.0;
-  double blob_max_extent_m = 3.0;   // along range; 1-4 azimuths across
-  double occlusion_prob = 0.3;      // one sector of U(5, 45) deg left with noise only
+  double blob_max_extent_m = 3.0;  // along range; 1-4 azimuths across
+  double occlusion_prob = 0.3;     // one sector of U(5, 45) deg left with noise only
   double occlusion_level = 45.0;
-  double ring_prob = 0.5;           // bins within U(1, 3) m at U(60, 100)
+  double ring_prob = 0.5;  // bins within U(1, 3) m at U(60, 100)
 };
 
-PolarScan augment_artefacts(const PolarScan& scan, uint64_t key,
-                            const ArtefactRanges& ranges = {});
+PolarScan augment_artefacts(const PolarScan& scan, uint64_t key, const ArtefactRanges& ranges = {});
 
 // Multiplicative (x) or additive (+) spans around the sequence's tuned parameters, uniform per
 // sample. They cover the realism gaps seen on the real scans: walls speckled into dots (facet
@@ -61,10 +60,10 @@ struct RandomizedSimRanges {
   double structure_transmission_min = 0.05, structure_transmission_max = 0.3;
   double azimuth_sidelobe_db = 8.0;  // + U(-a, a)
   double sidelobe_halfwidth_min_deg = 3.0, sidelobe_halfwidth_max_deg = 15.0;
-  double range_sidelobe_db = 5.0;    // + U(-a, a)
+  double range_sidelobe_db = 5.0;                     // + U(-a, a)
   double streak_db_min = -10.0, streak_db_max = 3.0;  // + U(min, max)
-  double gain_db = 3.0;              // + U(-a, a)
-  double noise_floor_db = 3.0;       // + U(-a, a)
+  double gain_db = 3.0;                               // + U(-a, a)
+  double noise_floor_db = 3.0;                        // + U(-a, a)
 };
 
 RadarSimParams randomize_sim_params(const RadarSimParams& base, uint64_t key,

@@ -75,7 +75,7 @@ TrainingOptions training_options_from_json(const nlohmann::json& j, const std::s
 // What the trainer reads: frames to draw from and the model's two inputs of a sample
 // (CV_32F, image_px square, [0, 1]; see rall/core/model_inputs.hpp).
 struct TrainingData {
-  std::string description;  // e.g. the sequence name, for training.json
+  std::string description;   // e.g. the sequence name, for training.json
   std::string radar_source;  // "real" | "simulated", for training.json
   std::vector<int> train_frames, validation_frames;
   std::function<Pose2(int frame)> gt;

@@ -30,7 +30,7 @@ struct RealScanSet {
   std::vector<core::Pose2> poses;  // one per scan, map frame
   // The route a simulated world is edited along (the release GT nearby).
   std::vector<core::Pose2> world_route;
-  nlohmann::json ground_truth;  // how the poses were obtained, with their uncertainty
+  nlohmann::json ground_truth;                // how the poses were obtained, with their uncertainty
   std::vector<std::filesystem::path> inputs;  // for provenance
 };
 
