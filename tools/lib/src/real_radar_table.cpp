@@ -142,7 +142,8 @@ std::string real_radar_markdown(const nlohmann::json& report) {
        << fixed(block.at("range_deg").get<double>(), 0) << "°\n";
     for (const auto& place : block.at("places")) {
       md << "\n### " << place.at("name").get<std::string>() << " (" << place.at("scans").get<int>()
-         << " scans × " << place.at("offsets_per_scan").get<int>() << " offsets; "
+         << (place.at("scans").get<int>() == 1 ? " scan × " : " scans × ")
+         << place.at("offsets_per_scan").get<int>() << " offsets; "
          << place.at("sensor").get<std::string>() << ")\n\n"
          << "Ground truth: " << place.at("ground_truth").at("method").get<std::string>();
       if (place.at("ground_truth").contains("uncertainty_m"))
