@@ -3,10 +3,8 @@
 # format, each moving forward about two metres, and a report that says the radar was real.
 set -euo pipefail
 rall="$1"; data="$2"; work="$3"
-if [ ! -d "$data/robotcar-sample" ]; then
-  if [ "${CI:-}" != "" ] && [ "${CI:-}" != "false" ]; then echo "missing $data (CI)"; exit 1; fi
-  echo "skipping: $data not found"; exit 77
-fi
+source "$(dirname "$0")/require_data.sh"
+require_data "$data/robotcar-sample"
 rm -rf "$work"; mkdir -p "$work"
 printf '{"image": "map.png", "res_m": 0.25, "convention_abcd": [-800, 1200, -500, 1500]}\n' > "$work/map.json"
 ln -sf "$data/rall-official/maps/oxford_laser_map.png" "$work/map.png"

@@ -3,10 +3,8 @@
 # (and simulated scans at the same poses): its figures against results/baselines/real_radar.json.
 set -euo pipefail
 rall="$1"; data="$2"; src="$3"; work="$4"
-if [ ! -d "$data/robotcar-sample" ] || [ ! -d "$data/mulran-sample" ]; then
-  if [ "${CI:-}" != "" ] && [ "${CI:-}" != "false" ]; then echo "missing $data (CI)"; exit 1; fi
-  echo "skipping: $data not found"; exit 77
-fi
+source "$(dirname "$0")/require_data.sh"
+require_data "$data/robotcar-sample" "$data/mulran-sample"
 rm -rf "$work"; mkdir -p "$work"
 "$rall" table real --data "$data" --weights "$src/results/models/quick-l12-l3/model.safetensors" \
   --out "$work" --quiet

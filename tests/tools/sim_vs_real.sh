@@ -3,10 +3,8 @@
 # the committed results/sim_vs_real.json reproduced (same numbers, key by key).
 set -euo pipefail
 rall="$1"; data="$2"; src="$3"; work="$4"
-if [ ! -d "$data/mulran-sample" ] || [ ! -d "$data/robotcar-sample" ]; then
-  if [ "${CI:-}" != "" ] && [ "${CI:-}" != "false" ]; then echo "missing $data (CI)"; exit 1; fi
-  echo "skipping: $data not found"; exit 77
-fi
+source "$(dirname "$0")/require_data.sh"
+require_data "$data/mulran-sample" "$data/robotcar-sample"
 rm -rf "$work"; mkdir -p "$work"
 "$rall" sim compare --data "$data" --out "$work"
 grep -q '"naive_fails_some": true' "$work/sim_vs_real.json"

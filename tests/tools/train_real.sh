@@ -5,10 +5,8 @@
 # record must say the radar was real.
 set -euo pipefail
 rall="$1"; data="$2"; src="$3"; work="$4"
-if [ ! -d "$data/robotcar-sample" ]; then
-  if [ "${CI:-}" != "" ] && [ "${CI:-}" != "false" ]; then echo "missing $data (CI)"; exit 1; fi
-  echo "skipping: $data not found"; exit 77
-fi
+source "$(dirname "$0")/require_data.sh"
+require_data "$data/robotcar-sample"
 data="$(cd "$data" && pwd)"
 rm -rf "$work"; mkdir -p "$work"
 printf '{"image": "map.png", "res_m": 0.25, "convention_abcd": [-800, 1200, -500, 1500]}\n' > "$work/map.json"
