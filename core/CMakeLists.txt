@@ -42,6 +42,8 @@ add_library(rall_core_nn STATIC
   src/training/checkpoint.cpp
   src/training/trainer.cpp
   src/training/optimizer.cpp
+  src/training/training_steps.cpp
+  src/training/validation.cpp
   src/tracking/kalman_tracker.cpp
   src/tracking/measurement_model.cpp
   src/tracking/offset_search.cpp
