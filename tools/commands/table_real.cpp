@@ -120,22 +120,23 @@ SourceResult measure_scans(Method& m, const RealScanSet& set,
                            const std::vector<datasets::PolarScan>& scans,
                            const std::vector<std::vector<core::Pose2>>& offsets) {
   SourceResult r;
-  const core::ModelConfig config = m.model ? m.model->config() : core::preset_config("quick");
-  datasets::ModelScanImages images(config, set.map_info.res_m);
+  std::unique_ptr<datasets::ModelScanImages> images;
+  if (m.model)
+    images = std::make_unique<datasets::ModelScanImages>(m.model->config(), set.map_info.res_m);
   for (std::size_t s = 0; s < scans.size(); ++s) {
-    const cv::Mat scan = images(scans[s]);
-    r.correlation_sum +=
-        m.model ? m.model->embedding_correlation(
-                      scan, core::model_map_crop(set.map, set.map_info, set.poses[s], config))
-                : 0.0;
-    // One call per scan: the network embeds the scan once for all its offsets.
-    std::vector<core::Pose2> estimates(offsets[s].size()), priors;
-    std::vector<cv::Mat> crops;
-    for (const core::Pose2& d : offsets[s]) {
-      priors.push_back(core::prior_for_offset(set.poses[s], d));
-      crops.push_back(core::model_map_crop(set.map, set.map_info, priors.back(), config));
-    }
+    std::vector<core::Pose2> estimates(offsets[s].size());  // zero prediction: all zero
     if (m.model) {
+      const core::ModelConfig& config = m.model->config();
+      const cv::Mat scan = (*images)(scans[s]);
+      r.correlation_sum += m.model->embedding_correlation(
+          scan, core::model_map_crop(set.map, set.map_info, set.poses[s], config));
+      // One call per scan: the network embeds the scan once for all its offsets.
+      std::vector<core::Pose2> priors;
+      std::vector<cv::Mat> crops;
+      for (const core::Pose2& d : offsets[s]) {
+        priors.push_back(core::prior_for_offset(set.poses[s], d));
+        crops.push_back(core::model_map_crop(set.map, set.map_info, priors.back(), config));
+      }
       const auto measured = m.model->measure_crops(scan, crops, priors, false);
       for (std::size_t k = 0; k < measured.size(); ++k) estimates[k] = measured[k].mean;
     }

@@ -17,10 +17,15 @@ uint64_t splitmix64(uint64_t x) {
   return x ^ (x >> 31);
 }
 
+// The one derivation of every per-sample draw: engines and augmentation keys alike.
+uint64_t stream_key(uint64_t seed, uint64_t stream, uint64_t index) {
+  return splitmix64(splitmix64(splitmix64(seed) ^ stream) ^ index);
+}
+
 }  // namespace
 
 SampleRandom::SampleRandom(uint64_t seed, uint64_t stream, uint64_t index)
-    : engine_(splitmix64(splitmix64(splitmix64(seed) ^ stream) ^ index)) {}
+    : engine_(stream_key(seed, stream, index)) {}
 
 double SampleRandom::uniform() {
   return static_cast<double>(engine_() >> 11) * 0x1.0p-53;
@@ -51,14 +56,13 @@ OffsetSample training_sample(uint64_t seed, int64_t step, int slot, const std::v
   OffsetSample s;
   s.frame = frames[random.index(frames.size())];
   s.offset = random_offset(random, config);
-  s.key = splitmix64(splitmix64(splitmix64(seed) ^ kAugmentStream) ^
-                     (static_cast<uint64_t>(step) * 1024 + slot));
+  s.key = stream_key(seed, kAugmentStream, static_cast<uint64_t>(step) * 1024 + slot);
   return s;
 }
 
 uint64_t run_frame_key(uint64_t seed, int64_t step, int run, int t) {
-  return splitmix64(splitmix64(splitmix64(seed) ^ kAugmentStream ^ 0x6c33) ^
-                    ((static_cast<uint64_t>(step) * 1024 + run) * 64 + t));
+  return stream_key(seed, kAugmentStream ^ 0x6c33,
+                    (static_cast<uint64_t>(step) * 1024 + run) * 64 + t);
 }
 
 std::vector<OffsetSample> validation_samples(uint64_t seed, int count,

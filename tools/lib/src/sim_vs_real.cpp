@@ -75,7 +75,6 @@ nlohmann::json realism_block(const Side& real, const Side& sim, const Side& naiv
 // Real scans, the poses where they were taken, simulated and naive scans at those poses.
 struct Block {
   Side real, sim, naive;
-  nlohmann::json where;
   cv::Mat row;
 };
 
