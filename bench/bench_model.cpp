@@ -5,7 +5,7 @@
 #include <sys/resource.h>
 #include <torch/torch.h>
 
-#include "rall/core/nn/rall_net.hpp"
+#include "rall/core/nn/inference_net.hpp"
 
 namespace {
 
@@ -53,7 +53,26 @@ BENCHMARK(BM_PatchNet)
     ->MinWarmUpTime(1.0)
     ->UseRealTime();
 
-void measurement_model(benchmark::State& state, const std::string& preset) {
+enum class Path { kReference, kFp32, kFp32Concurrent, kBf16, kBf16Concurrent, kDefault };
+
+InferenceOptions options_of(Path path) {
+  switch (path) {
+    case Path::kFp32Concurrent:
+      return {Precision::kFp32, true};
+    case Path::kBf16:
+      return {Precision::kBf16, false};
+    case Path::kBf16Concurrent:
+      return {Precision::kBf16, true};
+    case Path::kDefault:
+      return default_inference_options();
+    default:
+      return {};
+  }
+}
+
+// One frame of F_{m,r,l,p}: kReference is RallNetImpl::forward, fp32, one branch after the
+// other (the path every speed-up is a ratio against); the others run nn::InferenceNet.
+void measurement_model(benchmark::State& state, const std::string& preset, Path path) {
   ModelConfig config = preset_config(preset);
   torch::set_num_threads(static_cast<int>(state.range(0)));
   torch::NoGradGuard no_grad;
@@ -62,33 +81,33 @@ void measurement_model(benchmark::State& state, const std::string& preset) {
   const int64_t s = config.image_px;
   const torch::Tensor scan = torch::rand({1, 1, s, s});
   const torch::Tensor map = (torch::rand({1, 1, s, s}) > 0.9).to(torch::kFloat32);
-  for (auto _ : state) benchmark::DoNotOptimize(net->forward(scan, map).mean.data_ptr());
+  if (path == Path::kReference) {
+    for (auto _ : state) benchmark::DoNotOptimize(net->forward(scan, map).mean.data_ptr());
+  } else {
+    nn::InferenceNet inference(net, options_of(path));
+    for (auto _ : state) benchmark::DoNotOptimize(inference.forward(scan, map).mean.data_ptr());
+  }
   state.SetItemsProcessed(state.iterations());  // frames
   state.counters["peak_rss_mb"] = peak_rss_mb();
 }
 
-void BM_MeasurementModel_quick(benchmark::State& state) {
-  measurement_model(state, "quick");
-}
-void BM_MeasurementModel_paper(benchmark::State& state) {
-  measurement_model(state, "paper");
-}
 // Warm-up first: oneDNN builds its kernels on the first call of each shape.
-BENCHMARK(BM_MeasurementModel_quick)
-    ->Name("BM_MeasurementModel/quick")
-    ->Arg(1)
-    ->Arg(2)
-    ->ArgName("threads")
-    ->Unit(benchmark::kMillisecond)
-    ->MinWarmUpTime(2.0)
-    ->UseRealTime();
-BENCHMARK(BM_MeasurementModel_paper)
-    ->Name("BM_MeasurementModel/paper")
-    ->Arg(1)
-    ->Arg(2)
-    ->ArgName("threads")
-    ->Unit(benchmark::kMillisecond)
-    ->MinWarmUpTime(1.0)
-    ->UseRealTime();
+#define RALL_MEASUREMENT_BENCH(name, preset, path, warmup) \
+  BENCHMARK_CAPTURE(measurement_model, name, preset, path) \
+      ->Name("BM_MeasurementModel" name)                   \
+      ->Arg(1)                                             \
+      ->Arg(2)                                             \
+      ->ArgName("threads")                                 \
+      ->Unit(benchmark::kMillisecond)                      \
+      ->MinWarmUpTime(warmup)                              \
+      ->UseRealTime()
+
+RALL_MEASUREMENT_BENCH("_Reference/quick", "quick", Path::kReference, 2.0);
+RALL_MEASUREMENT_BENCH("/quick", "quick", Path::kDefault, 2.0);
+RALL_MEASUREMENT_BENCH("_Lever/quick/fp32_concurrent", "quick", Path::kFp32Concurrent, 2.0);
+RALL_MEASUREMENT_BENCH("_Lever/quick/bf16", "quick", Path::kBf16, 2.0);
+RALL_MEASUREMENT_BENCH("_Lever/quick/bf16_concurrent", "quick", Path::kBf16Concurrent, 2.0);
+RALL_MEASUREMENT_BENCH("_Reference/paper", "paper", Path::kReference, 1.0);
+RALL_MEASUREMENT_BENCH("/paper", "paper", Path::kDefault, 1.0);
 
 }  // namespace

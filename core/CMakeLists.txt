@@ -11,6 +11,7 @@ add_library(rall_core STATIC
   src/model_config.cpp
   src/model_inputs.cpp
   src/model_file_config.cpp
+  src/inference_options.cpp
   src/odometry/radar_features.cpp
   src/odometry/icp.cpp
   src/odometry/radar_odometry.cpp
@@ -36,6 +37,7 @@ add_library(rall_core_nn STATIC
   src/nn/patch_net.cpp
   src/nn/offset_distribution.cpp
   src/nn/rall_net.cpp
+  src/nn/inference_net.cpp
   src/nn/kalman_filter.cpp
   src/training/training_options.cpp
   src/training/training_samples.cpp

@@ -86,6 +86,11 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   table_real->add_option("--seed", tr.seed, "Offsets and simulated scans")->capture_default_str();
   table_real->add_option("--threads", tr.threads, "Torch threads")->capture_default_str();
+  table_real
+      ->add_option("--precision", tr.precision,
+                   "Network arithmetic: fp32 (reference) | bf16 (oneDNN; see results/bench/)")
+      ->check(CLI::IsMember({"fp32", "bf16"}))
+      ->capture_default_str();
   table_real->add_flag("--quiet", tr.quiet, "No progress lines");
   table_real->add_flag("--check-ground-truth", tr.check_ground_truth,
                        "Record where map correlation would move each scan's pose (slow)");
@@ -125,6 +130,11 @@ int main(int argc, char** argv) {
   demo_cmd->add_option("--frames", demo.frames, "Frames at 4 Hz (300 or more)")
       ->capture_default_str();
   demo_cmd->add_option("--threads", demo.threads, "Render and torch threads")
+      ->capture_default_str();
+  demo_cmd
+      ->add_option("--precision", demo.precision,
+                   "Network arithmetic: fp32 (reference) | bf16 (oneDNN; see results/bench/)")
+      ->check(CLI::IsMember({"fp32", "bf16"}))
       ->capture_default_str();
   demo_cmd->add_option("--weights", demo.weights,
                        "Model for the localization (default: the committed quick model)");

@@ -51,6 +51,7 @@ nlohmann::json track_the_loop(const DemoArgs& args, const fs::path& out) {
   track.weights = args.weights.empty() ? default_weights().string() : args.weights;
   track.out = (out / "track").string();
   track.threads = args.threads;
+  track.precision = args.precision;
   std::cout << "rall demo: localizing along the loop with " << track.weights << "\n";
   run_track(track);
   std::ifstream in(out / "track" / "report.json");

@@ -33,9 +33,10 @@ int run_search(const SearchArgs& args) {
                                 : core::load_config(args.preset);
   if (args.measurement == "net" && args.weights.empty())
     throw std::invalid_argument("--measurement net needs --weights");
-  const auto model = args.measurement == "net"
-                         ? core::make_network_measurement(args.weights, config, args.threads)
-                         : core::make_mad_measurement(config, args.threads);
+  const auto model = args.measurement == "net" ? core::make_network_measurement(
+                                                     args.weights, config, args.threads,
+                                                     {core::precision_from_name(args.precision)})
+                                               : core::make_mad_measurement(config, args.threads);
   SequenceInputs inputs(args.sequence, config);
   const auto [first, end] =
       parse_frame_span(args.frames, static_cast<int>(inputs.sequence().size()));

@@ -75,7 +75,8 @@ std::vector<Block> make_blocks(const TableRealArgs& args) {
     m.kind = MethodKind::kNetwork;
     m.weights = w;
     m.label = model_label(w);
-    m.model = core::make_network_measurement(w, std::nullopt, args.threads);
+    m.model = core::make_network_measurement(w, std::nullopt, args.threads,
+                                             {core::precision_from_name(args.precision)});
     const core::ModelConfig& c = m.model->config();
     Block& b = by_range[{c.offset_range_m, c.offset_range_deg}];
     if (b.methods.empty()) b.config = c;
@@ -224,6 +225,7 @@ int run_table_real(const TableRealArgs& args) {
   report["sim_seed"] = args.seed;
   report["offset_seed"] = args.seed;
   report["threads"] = args.threads;
+  report["precision"] = args.precision;
   report["blocks"] = nlohmann::json::array();
   for (Block& block : blocks) {
     nlohmann::json jb = {{"range_m", block.config.offset_range_m},

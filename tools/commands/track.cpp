@@ -70,7 +70,8 @@ int run_track(const TrackArgs& args) {
   std::unique_ptr<core::MeasurementModel> model;
   if (measuring)
     model = args.measurement == "net"
-                ? core::make_network_measurement(args.weights, config, args.threads)
+                ? core::make_network_measurement(args.weights, config, args.threads,
+                                                 {core::precision_from_name(args.precision)})
                 : core::make_mad_measurement(config, args.threads);
   SequenceInputs inputs(args.sequence, config);
   const datasets::Sequence& sequence = inputs.sequence();
@@ -155,6 +156,7 @@ int run_track(const TrackArgs& args) {
   method.odometry = args.odometry;
   method.particles = args.filter == "mcl" ? args.particles : 0;
   method.threads = args.threads;
+  method.precision = measuring && args.measurement == "net" ? args.precision : "";
   method.odom_sigma_m = args.odom_sigma_m;
   method.odom_sigma_deg = args.odom_sigma_deg;
   method.weights = measuring && args.measurement == "net" ? args.weights : "";

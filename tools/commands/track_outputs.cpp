@@ -140,6 +140,7 @@ void write_track_outputs(const fs::path& out, const SequenceInputs& inputs,
                       {"odometry", method.odometry},
                       {"particles", method.particles},
                       {"threads", method.threads},
+                      {"precision", method.precision},
                       {"odom_sigma_m", method.odom_sigma_m},
                       {"odom_sigma_deg", method.odom_sigma_deg},
                       {"weights", method.weights}};

@@ -4,7 +4,7 @@
 
 #include <stdexcept>
 
-#include "rall/core/nn/rall_net.hpp"
+#include "rall/core/nn/inference_net.hpp"
 
 namespace rall::core {
 
@@ -54,10 +54,14 @@ void check_crops(const std::vector<cv::Mat>& crops, const std::vector<Pose2>& at
 
 class NetworkMeasurement : public MeasurementModel {
  public:
-  explicit NetworkMeasurement(nn::RallNet net) : net_(std::move(net)) { net_->eval(); }
+  explicit NetworkMeasurement(nn::InferenceNet net) : net_(std::move(net)) {}
   OffsetMeasurement measure(const cv::Mat& scan, const cv::Mat& map_crop, const Pose2& at,
                             bool with_embedding_distance) override {
-    return measure_crops(scan, {map_crop}, {at}, with_embedding_distance).front();
+    torch::NoGradGuard no_grad;
+    const int s = net_.config().image_px;
+    const auto [scan_feature, map_feature] =
+        net_.embed(image_tensor(scan, s, "scan"), image_tensor(map_crop, s, "map crop"));
+    return measure_features(scan_feature, map_feature, at, with_embedding_distance);
   }
   std::vector<OffsetMeasurement> measure_crops(const cv::Mat& scan,
                                                const std::vector<cv::Mat>& crops,
@@ -65,30 +69,36 @@ class NetworkMeasurement : public MeasurementModel {
                                                bool with_embedding_distance) override {
     check_crops(crops, at);
     torch::NoGradGuard no_grad;
-    const int s = net_->config.image_px;
-    const torch::Tensor scan_feature = net_->embedding->embed_scan(image_tensor(scan, s, "scan"));
+    const int s = net_.config().image_px;
+    const torch::Tensor scan_feature = net_.embed_scan(image_tensor(scan, s, "scan"));
     std::vector<OffsetMeasurement> out;
-    for (std::size_t i = 0; i < crops.size(); ++i) {
-      const torch::Tensor diff = net_->difference_of_features(
-          scan_feature, net_->embedding->embed_map(image_tensor(crops[i], s, "map crop")));
-      const nn::OffsetDistribution d =
-          nn::distribution_from_differences(net_->similarity(diff), net_->grid);
-      out.push_back(
-          to_measurement(d, with_embedding_distance ? diff.abs().mean({2, 3}) : torch::Tensor(),
-                         net_->config, at[i]));
-    }
+    for (std::size_t i = 0; i < crops.size(); ++i)
+      out.push_back(measure_features(scan_feature,
+                                     net_.embed_map(image_tensor(crops[i], s, "map crop")), at[i],
+                                     with_embedding_distance));
     return out;
   }
   double embedding_correlation(const cv::Mat& scan, const cv::Mat& map_crop) override {
     torch::NoGradGuard no_grad;
-    const int s = net_->config.image_px;
-    return zncc(net_->embedding->embed_scan(image_tensor(scan, s, "scan")),
-                net_->embedding->embed_map(image_tensor(map_crop, s, "map crop")));
+    const int s = net_.config().image_px;
+    const auto [scan_feature, map_feature] =
+        net_.embed(image_tensor(scan, s, "scan"), image_tensor(map_crop, s, "map crop"));
+    return zncc(scan_feature, map_feature);
   }
-  const ModelConfig& config() const override { return net_->config; }
+  const ModelConfig& config() const override { return net_.config(); }
 
  private:
-  nn::RallNet net_;
+  OffsetMeasurement measure_features(const torch::Tensor& scan_feature,
+                                     const torch::Tensor& map_feature, const Pose2& at,
+                                     bool with_embedding_distance) {
+    const torch::Tensor diff = net_.difference(scan_feature, map_feature);
+    const nn::OffsetDistribution d =
+        nn::distribution_from_differences(net_.similarity(diff), net_.grid());
+    return to_measurement(d, with_embedding_distance ? diff.abs().mean({2, 3}) : torch::Tensor(),
+                          net_.config(), at);
+  }
+
+  nn::InferenceNet net_;
 };
 
 class MadMeasurement : public MeasurementModel {
@@ -132,7 +142,8 @@ std::vector<OffsetMeasurement> MeasurementModel::measure_crops(const cv::Mat& sc
 
 std::unique_ptr<MeasurementModel> make_network_measurement(const std::filesystem::path& weights,
                                                            const std::optional<ModelConfig>& config,
-                                                           int threads) {
+                                                           int threads,
+                                                           const InferenceOptions& inference) {
   torch::set_num_threads(threads);
   nn::RallNet net = nn::load_model(weights, config);
   if (config) {
@@ -145,7 +156,7 @@ std::unique_ptr<MeasurementModel> make_network_measurement(const std::filesystem
       throw std::invalid_argument(weights.string() + ": its config " + have.dump() +
                                   " differs from the requested " + want.dump());
   }
-  return std::make_unique<NetworkMeasurement>(std::move(net));
+  return std::make_unique<NetworkMeasurement>(nn::InferenceNet(std::move(net), inference));
 }
 
 std::unique_ptr<MeasurementModel> make_mad_measurement(const ModelConfig& config, int threads) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "rall/core/filter/particle_filter.hpp"
+#include "rall/core/inference_options.hpp"
 #include "rall/core/model_config.hpp"
 #include "rall/core/pose2.hpp"
 
@@ -55,7 +56,8 @@ class MeasurementModel {
 // Loads a model file (config from its metadata unless `config` is given); sets the torch threads.
 std::unique_ptr<MeasurementModel> make_network_measurement(const std::filesystem::path& weights,
                                                            const std::optional<ModelConfig>& config,
-                                                           int threads);
+                                                           int threads,
+                                                           const InferenceOptions& inference = {});
 std::unique_ptr<MeasurementModel> make_mad_measurement(const ModelConfig& config, int threads);
 
 }  // namespace rall::core

@@ -1,0 +1,31 @@
+#pragma once
+// How the measurement model runs at inference (tracking, search, tables); training is always
+// fp32. None of this changes the model file.
+#include <string>
+
+namespace rall::core {
+
+enum class Precision {
+  kFp32,  // the reference arithmetic
+  kBf16,  // weights, activations and the difference tensor in bfloat16 through oneDNN (AMX or
+          // AVX512_BF16 where the CPU has them); the cost volume's warp and the distribution
+          // stay fp32. Accuracy cost: results/bench/bf16_accuracy.json.
+};
+
+struct InferenceOptions {
+  Precision precision = Precision::kFp32;
+  // Scan branch (mask + radar U-Nets) and map branch (lidar U-Net) on two threads of one
+  // OpenMP thread each, instead of one after the other on all threads.
+  bool concurrent_branches = false;
+};
+
+std::string precision_name(Precision precision);
+// "fp32" | "bf16"; throws std::invalid_argument naming the known values otherwise.
+Precision precision_from_name(const std::string& name);
+// Whether this CPU has native bfloat16 dot products (AVX512_BF16 or AMX-BF16, from
+// /proc/cpuinfo). Without them oneDNN falls back to slow reference kernels.
+bool cpu_has_native_bf16();
+// What `rall track`, `demo`, `search` and `table real` run when not told otherwise.
+InferenceOptions default_inference_options();
+
+}  // namespace rall::core

@@ -1,0 +1,43 @@
+#pragma once
+// The measurement model as the trackers run it: RallNetImpl::forward's steps, with the levers
+// of InferenceOptions. With the default options every step is the reference's own call, so the
+// results are RallNetImpl::forward's (tests/core/test_inference_net.cpp checks both paths).
+//   scan, map (N, 1, H, W) fp32 -> embeddings E^r, E^l (fp32 out)
+//   -> difference tensor D (fp32 warp) -> patch scores -> offset distribution (fp32).
+#include <torch/torch.h>
+
+#include <utility>
+
+#include "rall/core/inference_options.hpp"
+#include "rall/core/nn/rall_net.hpp"
+
+namespace rall::core::nn {
+
+class InferenceNet {
+ public:
+  // Takes the network over: with bf16 its weights are converted in place, so it must not be
+  // trained afterwards. Puts it in eval mode.
+  InferenceNet(RallNet net, InferenceOptions options);
+
+  torch::Tensor embed_scan(const torch::Tensor& scan);
+  torch::Tensor embed_map(const torch::Tensor& map);
+  // Both embeddings; on two threads when options.concurrent_branches.
+  std::pair<torch::Tensor, torch::Tensor> embed(const torch::Tensor& scan,
+                                                const torch::Tensor& map);
+  torch::Tensor difference(const torch::Tensor& scan_feature, const torch::Tensor& map_feature);
+  torch::Tensor similarity(const torch::Tensor& difference);  // (N, n) fp32 scores
+  OffsetDistribution forward(const torch::Tensor& scan, const torch::Tensor& map);
+
+  const ModelConfig& config() const { return net_->config; }
+  const OffsetGrid& grid() const { return net_->grid; }
+  const InferenceOptions& options() const { return options_; }
+
+ private:
+  torch::Tensor to_compute(const torch::Tensor& t) const;
+
+  RallNet net_;
+  InferenceOptions options_;
+  torch::Dtype compute_dtype_ = torch::kFloat32;
+};
+
+}  // namespace rall::core::nn

@@ -1,0 +1,35 @@
+#include "rall/core/inference_options.hpp"
+
+#include <fstream>
+#include <stdexcept>
+
+namespace rall::core {
+
+std::string precision_name(Precision precision) {
+  return precision == Precision::kBf16 ? "bf16" : "fp32";
+}
+
+Precision precision_from_name(const std::string& name) {
+  if (name == "fp32") return Precision::kFp32;
+  if (name == "bf16") return Precision::kBf16;
+  throw std::invalid_argument("unknown precision '" + name + "' (known: fp32, bf16)");
+}
+
+bool cpu_has_native_bf16() {
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(cpuinfo, line)) {
+    if (line.rfind("flags", 0) != 0) continue;
+    const auto has = [&](const char* flag) {
+      return (" " + line + " ").find(std::string(" ") + flag + " ") != std::string::npos;
+    };
+    return has("avx512_bf16") || has("amx_bf16");
+  }
+  return false;
+}
+
+InferenceOptions default_inference_options() {
+  return {};
+}
+
+}  // namespace rall::core
