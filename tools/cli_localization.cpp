@@ -102,9 +102,11 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
                     "from training.json beside them)");
   track->add_option("--threads", tr->threads, "Torch threads")->capture_default_str();
   track
-      ->add_option("--precision", tr->precision,
-                   "Network arithmetic: fp32 (reference) | bf16 (oneDNN; see results/bench/)")
-      ->check(CLI::IsMember({"fp32", "bf16"}))
+      ->add_option(
+          "--precision", tr->precision,
+          "Network arithmetic: fp32 (reference) | bf16 (oneDNN) | auto (bf16 where the CPU "
+          "has it natively; see results/bench/README.md)")
+      ->check(CLI::IsMember({"fp32", "bf16", "auto"}))
       ->capture_default_str();
   track->add_option("--particles", tr->particles, "MCL particles")->capture_default_str();
   track->add_option("--seed", tr->seed, "MCL seed")->capture_default_str();
@@ -145,9 +147,11 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
   search->add_option("--seed", sa->seed, "Seed of the samples")->capture_default_str();
   search->add_option("--threads", sa->threads, "Torch threads")->capture_default_str();
   search
-      ->add_option("--precision", sa->precision,
-                   "Network arithmetic: fp32 (reference) | bf16 (oneDNN; see results/bench/)")
-      ->check(CLI::IsMember({"fp32", "bf16"}))
+      ->add_option(
+          "--precision", sa->precision,
+          "Network arithmetic: fp32 (reference) | bf16 (oneDNN) | auto (bf16 where the CPU "
+          "has it natively; see results/bench/README.md)")
+      ->check(CLI::IsMember({"fp32", "bf16", "auto"}))
       ->capture_default_str();
   search->add_option("--out", sa->out, "report.json")->required();
   out.push_back({search, [sa] { return run_search(*sa); }});

@@ -87,9 +87,11 @@ int main(int argc, char** argv) {
   table_real->add_option("--seed", tr.seed, "Offsets and simulated scans")->capture_default_str();
   table_real->add_option("--threads", tr.threads, "Torch threads")->capture_default_str();
   table_real
-      ->add_option("--precision", tr.precision,
-                   "Network arithmetic: fp32 (reference) | bf16 (oneDNN; see results/bench/)")
-      ->check(CLI::IsMember({"fp32", "bf16"}))
+      ->add_option(
+          "--precision", tr.precision,
+          "Network arithmetic: fp32 (reference) | bf16 (oneDNN) | auto (bf16 where the CPU "
+          "has it natively; see results/bench/README.md)")
+      ->check(CLI::IsMember({"fp32", "bf16", "auto"}))
       ->capture_default_str();
   table_real->add_flag("--quiet", tr.quiet, "No progress lines");
   table_real->add_flag("--check-ground-truth", tr.check_ground_truth,
@@ -132,9 +134,11 @@ int main(int argc, char** argv) {
   demo_cmd->add_option("--threads", demo.threads, "Render and torch threads")
       ->capture_default_str();
   demo_cmd
-      ->add_option("--precision", demo.precision,
-                   "Network arithmetic: fp32 (reference) | bf16 (oneDNN; see results/bench/)")
-      ->check(CLI::IsMember({"fp32", "bf16"}))
+      ->add_option(
+          "--precision", demo.precision,
+          "Network arithmetic: fp32 (reference) | bf16 (oneDNN) | auto (bf16 where the CPU "
+          "has it natively; see results/bench/README.md)")
+      ->check(CLI::IsMember({"fp32", "bf16", "auto"}))
       ->capture_default_str();
   demo_cmd->add_option("--weights", demo.weights,
                        "Model for the localization (default: the committed quick model)");

@@ -12,7 +12,8 @@ std::string precision_name(Precision precision) {
 Precision precision_from_name(const std::string& name) {
   if (name == "fp32") return Precision::kFp32;
   if (name == "bf16") return Precision::kBf16;
-  throw std::invalid_argument("unknown precision '" + name + "' (known: fp32, bf16)");
+  if (name == "auto") return default_precision();
+  throw std::invalid_argument("unknown precision '" + name + "' (known: fp32, bf16, auto)");
 }
 
 bool cpu_has_native_bf16() {
@@ -28,8 +29,13 @@ bool cpu_has_native_bf16() {
   return false;
 }
 
+Precision default_precision() {
+  static const bool native = cpu_has_native_bf16();
+  return native ? Precision::kBf16 : Precision::kFp32;
+}
+
 InferenceOptions default_inference_options() {
-  return {};
+  return {default_precision(), false};
 }
 
 }  // namespace rall::core

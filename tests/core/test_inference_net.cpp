@@ -99,7 +99,7 @@ TEST(InferenceOptions, PrecisionNamesRoundTripAndUnknownOnesAreRefused) {
     precision_from_name("fp16");
     FAIL() << "fp16 accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("fp32, bf16"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("fp32, bf16, auto"), std::string::npos) << e.what();
   }
 }
 

@@ -41,7 +41,7 @@ struct DemoArgs {
   unsigned seed = 7;
   int frames = 400;
   int threads = 2;
-  std::string precision = "fp32";
+  std::string precision = "auto";
 };
 int run_demo(const DemoArgs& args);
 
@@ -78,7 +78,7 @@ struct TableRealArgs {
   int sequence_frames = 20;      // frames used of each --sequence, evenly spread
   uint64_t seed = 1;
   int threads = 2;
-  std::string precision = "fp32";
+  std::string precision = "auto";
   bool quiet = false;
   bool check_ground_truth = false;  // per-scan map-correlation check of the poses (slow)
 };

@@ -30,7 +30,7 @@ struct TrackArgs {
   std::string odometry = "icp";  // icp (our radar odometry on the frames) | file (the sequence's)
   std::string label;             // training label for the report: l12 | l12_l3 | "" (from weights)
   int threads = 2, particles = 500;
-  std::string precision = "fp32";  // of the network measurement: fp32 | bf16
+  std::string precision = "auto";  // of the network measurement: fp32 | bf16 | auto
   unsigned long long seed = 1;
   double odom_sigma_m = 0.2, odom_sigma_deg = 1.0;  // Σ_m per step for tracking
   double diverge_frames = 20;  // consecutive frames beyond the offset range that mean divergence
@@ -45,7 +45,7 @@ int run_track(const TrackArgs& args);
 struct SearchArgs {
   std::string sequence, weights, preset, measurement = "net", frames, out;
   int samples = 50, threads = 2;
-  std::string precision = "fp32";
+  std::string precision = "auto";
   double range_m = 18.0, range_deg = 18.0;
   unsigned long long seed = 1;
 };

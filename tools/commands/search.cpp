@@ -70,17 +70,21 @@ int run_search(const SearchArgs& args) {
   const metrics::OffsetErrorResult e = metrics::compute_offset_error(estimated, truth);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  nlohmann::json report = {{"sequence", inputs.sequence().description().name},
-                           {"radar_source", inputs.sequence().description().radar_source},
-                           {"measurement", args.measurement},
-                           {"weights", args.weights},
-                           {"config", core::to_json(config)},
-                           {"search_range_m", args.range_m},
-                           {"search_range_deg", args.range_deg},
-                           {"subvolumes", core::subvolume_centres(config, params).size()},
-                           {"offset_error", metrics::to_json(e)},
-                           {"seconds_per_sample", seconds / std::max(1, args.samples)},
-                           {"samples", samples}};
+  nlohmann::json report = {
+      {"sequence", inputs.sequence().description().name},
+      {"radar_source", inputs.sequence().description().radar_source},
+      {"measurement", args.measurement},
+      {"weights", args.weights},
+      {"precision", args.measurement == "net"
+                        ? core::precision_name(core::precision_from_name(args.precision))
+                        : ""},
+      {"config", core::to_json(config)},
+      {"search_range_m", args.range_m},
+      {"search_range_deg", args.range_deg},
+      {"subvolumes", core::subvolume_centres(config, params).size()},
+      {"offset_error", metrics::to_json(e)},
+      {"seconds_per_sample", seconds / std::max(1, args.samples)},
+      {"samples", samples}};
   std::vector<fs::path> hashed = {inputs.sequence().dir() / "sequence.json"};
   if (!args.weights.empty()) hashed.push_back(args.weights);
   report["provenance"] = make_provenance(hashed, inputs.sequence().description().radar_source);

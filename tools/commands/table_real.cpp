@@ -225,7 +225,7 @@ int run_table_real(const TableRealArgs& args) {
   report["sim_seed"] = args.seed;
   report["offset_seed"] = args.seed;
   report["threads"] = args.threads;
-  report["precision"] = args.precision;
+  report["precision"] = core::precision_name(core::precision_from_name(args.precision));
   report["blocks"] = nlohmann::json::array();
   for (Block& block : blocks) {
     nlohmann::json jb = {{"range_m", block.config.offset_range_m},

@@ -156,7 +156,9 @@ int run_track(const TrackArgs& args) {
   method.odometry = args.odometry;
   method.particles = args.filter == "mcl" ? args.particles : 0;
   method.threads = args.threads;
-  method.precision = measuring && args.measurement == "net" ? args.precision : "";
+  method.precision = measuring && args.measurement == "net"
+                         ? core::precision_name(core::precision_from_name(args.precision))
+                         : "";
   method.odom_sigma_m = args.odom_sigma_m;
   method.odom_sigma_deg = args.odom_sigma_deg;
   method.weights = measuring && args.measurement == "net" ? args.weights : "";

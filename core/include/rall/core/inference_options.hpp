@@ -20,12 +20,18 @@ struct InferenceOptions {
 };
 
 std::string precision_name(Precision precision);
-// "fp32" | "bf16"; throws std::invalid_argument naming the known values otherwise.
+// "fp32" | "bf16" | "auto" (default_precision()); throws std::invalid_argument naming the
+// known values otherwise.
 Precision precision_from_name(const std::string& name);
 // Whether this CPU has native bfloat16 dot products (AVX512_BF16 or AMX-BF16, from
 // /proc/cpuinfo). Without them oneDNN falls back to slow reference kernels.
 bool cpu_has_native_bf16();
-// What `rall track`, `demo`, `search` and `table real` run when not told otherwise.
+// bf16 where the CPU has native bf16, else fp32. bf16 costs at most 1.1 % of simulated
+// tracking ATE and 0.02 m / 0.02 deg on the real-radar table (results/bench/README.md) for
+// 2.5-3x the speed; without native support it would be slower than fp32.
+Precision default_precision();
+// What `rall track`, `demo`, `search` and `table real` run when not told otherwise:
+// default_precision(), branches one after the other (concurrent ones were slower, same file).
 InferenceOptions default_inference_options();
 
 }  // namespace rall::core
