@@ -20,9 +20,9 @@ double peak_rss_mb() {
 
 // Achieved GFLOP/s, comparable with the roofline benchmarks' counter of the same name.
 void set_gflop_rate(benchmark::State& state, double flop_per_iteration) {
-  state.counters["gflop_per_s"] = benchmark::Counter(
-      flop_per_iteration * 1e-9 * static_cast<double>(state.iterations()),
-      benchmark::Counter::kIsRate);
+  state.counters["gflop_per_s"] =
+      benchmark::Counter(flop_per_iteration * 1e-9 * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
 }
 
 void BM_UNet(benchmark::State& state) {

@@ -41,10 +41,9 @@ void BM_Roofline_Conv(benchmark::State& state) {
   conv->to(dtype_of(state.range(2)));
   const torch::Tensor x = torch::rand({1, c, h, h}).to(dtype_of(state.range(2)));
   for (auto _ : state) benchmark::DoNotOptimize(conv(x).data_ptr());
-  state.counters["gflop_per_s"] =
-      benchmark::Counter(rall::bench::conv_flop(c, c, 3, h, h) * 1e-9 *
-                             static_cast<double>(state.iterations()),
-                         benchmark::Counter::kIsRate);
+  state.counters["gflop_per_s"] = benchmark::Counter(
+      rall::bench::conv_flop(c, c, 3, h, h) * 1e-9 * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Roofline_Conv)
     ->ArgsProduct({{128}, {64}, {32, 16}, {1, 2}})

@@ -18,9 +18,9 @@ inline double unet_flop(int64_t s) {
   struct Level {
     int64_t in, mid, out, div;
   };
-  const Level levels[] = {{1, 8, 8, 1},      {8, 16, 16, 2},   {16, 32, 32, 4},
-                          {32, 64, 64, 8},   {64, 64, 64, 16}, {128, 64, 32, 8},
-                          {64, 32, 16, 4},   {32, 16, 8, 2},   {16, 8, 8, 1}};
+  const Level levels[] = {{1, 8, 8, 1},    {8, 16, 16, 2},   {16, 32, 32, 4},
+                          {32, 64, 64, 8}, {64, 64, 64, 16}, {128, 64, 32, 8},
+                          {64, 32, 16, 4}, {32, 16, 8, 2},   {16, 8, 8, 1}};
   double flop = 0;
   for (const Level& l : levels) {
     const int64_t r = s / l.div;
@@ -32,9 +32,8 @@ inline double unet_flop(int64_t s) {
 // The patch network on `patches` 32 x 32 patches of n candidates: three 4x4 stride-2 n-to-n
 // convolutions (16, 8, 4 px out) and a 4x4 valid one (1 px).
 inline double patch_net_flop(int64_t patches, int64_t n) {
-  const double per_patch =
-      conv_flop(n, n, 4, 16, 16) + conv_flop(n, n, 4, 8, 8) + conv_flop(n, n, 4, 4, 4) +
-      conv_flop(n, n, 4, 1, 1);
+  const double per_patch = conv_flop(n, n, 4, 16, 16) + conv_flop(n, n, 4, 8, 8) +
+                           conv_flop(n, n, 4, 4, 4) + conv_flop(n, n, 4, 1, 1);
   return per_patch * static_cast<double>(patches);
 }
 

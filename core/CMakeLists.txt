@@ -35,6 +35,7 @@ add_library(rall_core_nn STATIC
   src/nn/cost_volume_reference.cpp
   src/nn/cost_volume_fast.cpp
   src/nn/patch_net.cpp
+  src/nn/patch_gather.cpp
   src/nn/offset_distribution.cpp
   src/nn/rall_net.cpp
   src/nn/inference_net.cpp
@@ -63,6 +64,6 @@ set(RALL_COST_VOLUME_FLAGS ${OpenMP_CXX_FLAGS})
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   list(APPEND RALL_COST_VOLUME_FLAGS -mtune-ctrl=use_gather)
 endif()
-set_source_files_properties(src/nn/cost_volume_fast.cpp PROPERTIES
+set_source_files_properties(src/nn/cost_volume_fast.cpp src/nn/patch_gather.cpp PROPERTIES
   COMPILE_OPTIONS "${RALL_COST_VOLUME_FLAGS}" SKIP_PRECOMPILE_HEADERS ON)
 target_link_libraries(rall_core_nn PRIVATE ${OpenMP_CXX_LIBRARIES})

@@ -1,5 +1,6 @@
 // The inference path of the measurement model against RallNetImpl::forward, the reference:
-// the default options and the concurrent branches give its results; bf16 stays close to them.
+// the default options and the concurrent branches give its results; bf16 stays close to them;
+// the inference-only kernels (patch gather, strided max pool) give the same values.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
@@ -90,6 +91,33 @@ TEST(InferenceNet, Bf16StaysCloseToTheReferenceAndIsDeterministic) {
   EXPECT_LE(max_abs(got.mean.narrow(1, 0, 2), want.mean.narrow(1, 0, 2)), 0.05);
   EXPECT_LE(max_abs(got.mean.narrow(1, 2, 1), want.mean.narrow(1, 2, 1)), 0.05 * M_PI / 180.0);
   EXPECT_GT(max_abs(got.log_volume, want.log_volume), 0.0);  // it did run in bf16
+}
+
+TEST(PatchGather, CutsThePatchesPatchesOfCutsInChannelsLastAndBf16) {
+  torch::manual_seed(2);
+  const torch::Tensor d = torch::randn({2, 27, 128, 128});
+  PatchNet net(27, 4);
+  std::vector<torch::Tensor> want;
+  for (int64_t b = 0; b < 2; ++b) want.push_back(net->patches_of(d[b]));
+  const torch::Tensor expected = torch::cat(want);
+  const torch::Tensor fp32 = gather_patches(d, 4, torch::kFloat32);
+  EXPECT_TRUE(fp32.is_contiguous(torch::MemoryFormat::ChannelsLast));
+  EXPECT_TRUE(torch::equal(fp32, expected));
+  const torch::Tensor bf16 = gather_patches(d, 4, torch::kBFloat16);
+  EXPECT_EQ(bf16.scalar_type(), torch::kBFloat16);
+  EXPECT_TRUE(torch::equal(bf16, expected.to(torch::kBFloat16)));              // the same rounding
+  EXPECT_THROW(gather_patches(d, 3, torch::kFloat32), std::invalid_argument);  // 128 % 3
+}
+
+TEST(UNet, StridedMaxPoolGivesTheSameFeaturesWithoutGradients) {
+  torch::manual_seed(4);
+  UNet unet;
+  unet->eval();
+  const torch::Tensor x = torch::rand({1, 1, 64, 64});
+  torch::NoGradGuard no_grad;
+  const torch::Tensor want = unet(x);
+  unet->strided_max_pool = true;
+  EXPECT_TRUE(torch::equal(unet(x), want));
 }
 
 TEST(InferenceOptions, PrecisionNamesRoundTripAndUnknownOnesAreRefused) {

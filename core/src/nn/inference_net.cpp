@@ -31,6 +31,10 @@ void on_one_thread(F&& f) {
 InferenceNet::InferenceNet(RallNet net, InferenceOptions options)
     : net_(std::move(net)), options_(options) {
   net_->eval();
+  for (UNet* unet :
+       {&net_->embedding->radar_nn, &net_->embedding->lidar_nn, &net_->embedding->radar_pre_nn})
+    if (*unet) (*unet)->strided_max_pool = true;
+  if (net_->patch_net) net_->patch_net->fused_gather = true;
   if (options_.precision == Precision::kBf16) {
     compute_dtype_ = torch::kBFloat16;
     net_->to(compute_dtype_);
@@ -81,7 +85,8 @@ torch::Tensor InferenceNet::difference(const torch::Tensor& scan_feature,
 }
 
 torch::Tensor InferenceNet::similarity(const torch::Tensor& d) {
-  return net_->similarity(to_compute(d)).to(torch::kFloat32);
+  // The patch network converts while it cuts the patches.
+  return net_->similarity(net_->patch_net ? d : to_compute(d)).to(torch::kFloat32);
 }
 
 OffsetDistribution InferenceNet::forward(const torch::Tensor& scan, const torch::Tensor& map) {

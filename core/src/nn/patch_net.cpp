@@ -105,6 +105,12 @@ torch::Tensor PatchNetImpl::forward(const torch::Tensor& difference) {
     return torch::stack(scores);
   }
   const int64_t batch = difference.size(0), k2 = patch_grid * patch_grid;
+  if (fused_gather && !(torch::GradMode::is_enabled() && difference.requires_grad())) {
+    const torch::Dtype dtype = net->parameters().front().scalar_type();
+    const torch::Tensor out =
+        net->forward(gather_patches(difference.contiguous(), patch_grid, dtype));
+    return out.reshape({batch, k2, candidates}).mean(1);
+  }
   std::vector<torch::Tensor> all;
   for (int64_t b = 0; b < batch; ++b) all.push_back(patches_of(difference[b]));
   const torch::Tensor out =

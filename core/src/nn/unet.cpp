@@ -30,8 +30,15 @@ UNetImpl::UNetImpl() {
 
 namespace {
 
-torch::Tensor pool(const torch::Tensor& x) {
-  return F::max_pool2d(x, F::MaxPool2dFuncOptions(2));
+torch::Tensor pool(const torch::Tensor& x, bool strided) {
+  if (!strided || (torch::GradMode::is_enabled() && x.requires_grad()))
+    return F::max_pool2d(x, F::MaxPool2dFuncOptions(2));
+  using torch::indexing::None;
+  using torch::indexing::Slice;
+  const torch::Tensor rows = torch::maximum(x.index({"...", Slice(0, None, 2), Slice()}),
+                                            x.index({"...", Slice(1, None, 2), Slice()}));
+  return torch::maximum(rows.index({"...", Slice(), Slice(0, None, 2)}),
+                        rows.index({"...", Slice(), Slice(1, None, 2)}));
 }
 
 // Nearest x2 upsampling of the coarser level, joined after the skip connection: the official
@@ -47,10 +54,11 @@ torch::Tensor up_and_join(const torch::Tensor& coarse, const torch::Tensor& skip
 
 torch::Tensor UNetImpl::forward(const torch::Tensor& x) {
   const torch::Tensor d1 = conv_down_1(x);
-  const torch::Tensor d2 = conv_down_2(pool(d1));
-  const torch::Tensor d3 = conv_down_3(pool(d2));
-  const torch::Tensor d4 = conv_down_4(pool(d3));
-  const torch::Tensor d5 = conv_down_5(pool(d4));
+  const bool s = strided_max_pool;
+  const torch::Tensor d2 = conv_down_2(pool(d1, s));
+  const torch::Tensor d3 = conv_down_3(pool(d2, s));
+  const torch::Tensor d4 = conv_down_4(pool(d3, s));
+  const torch::Tensor d5 = conv_down_5(pool(d4, s));
   torch::Tensor u = conv_up_5(up_and_join(d5, d4));
   u = conv_up_4(up_and_join(u, d3));
   u = conv_up_3(up_and_join(u, d2));

@@ -1,7 +1,8 @@
 #pragma once
-// The measurement model as the trackers run it: RallNetImpl::forward's steps, with the levers
-// of InferenceOptions. With the default options every step is the reference's own call, so the
-// results are RallNetImpl::forward's (tests/core/test_inference_net.cpp checks both paths).
+// The measurement model as the trackers run it: RallNetImpl::forward's steps (the reference,
+// kept as it is), with inference-only kernels that give the same values (the U-Nets' strided
+// max pool, the patch network's one-pass gather) and the levers of InferenceOptions.
+// tests/core/test_inference_net.cpp checks fp32 against the reference to 1e-6.
 //   scan, map (N, 1, H, W) fp32 -> embeddings E^r, E^l (fp32 out)
 //   -> difference tensor D (fp32 warp) -> patch scores -> offset distribution (fp32).
 #include <torch/torch.h>

@@ -36,9 +36,18 @@ struct PatchNetImpl : torch::nn::Module {
   // Training with batch-norm statistics: per sample (each sample's patches a batch of their
   // own) or over every patch of the batch.
   bool per_sample_statistics = true;
+  // Without gradients, cut the patches with gather_patches (one pass, straight into the
+  // channels-last layout and the weights' dtype) instead of reshape + cat + contiguous (three
+  // copies). Same values. Set by nn::InferenceNet.
+  bool fused_gather = false;
   torch::nn::Sequential net{nullptr};
 };
 TORCH_MODULE(PatchNet);
+
+// The k x k division of D (N, n, H, W), fp32 contiguous, as the patch network's input: a
+// (N k^2, n, H/k, W/k) tensor of `dtype` (fp32 or bf16) in channels-last memory, patch
+// b k^2 + i k + j holding rows i H/k.. and columns j W/k.. of sample b.
+torch::Tensor gather_patches(const torch::Tensor& difference, int64_t k, torch::Dtype dtype);
 
 struct WholeImageNetImpl : torch::nn::Module {
   WholeImageNetImpl(int64_t candidates, int64_t image_px);

@@ -18,6 +18,10 @@ struct UNetImpl : torch::nn::Module {
   UNetImpl();
   // (N, 1, H, W) -> (N, 8, H, W); H and W divisible by 16.
   torch::Tensor forward(const torch::Tensor& x);
+  // Without gradients, 2x2 max pooling as two elementwise maxima of strided views: the same
+  // values, about 8x faster than max_pool2d, which also computes the indices. (With gradients
+  // max_pool2d stays: maxima of ties would split the gradient.) Set by nn::InferenceNet.
+  bool strided_max_pool = false;
   DoubleConv conv_down_1{nullptr}, conv_down_2{nullptr}, conv_down_3{nullptr}, conv_down_4{nullptr},
       conv_down_5{nullptr};
   DoubleConv conv_up_5{nullptr}, conv_up_4{nullptr}, conv_up_3{nullptr}, conv_up_2{nullptr};
