@@ -115,6 +115,7 @@ void measurement_model(benchmark::State& state, const std::string& preset, Path 
 
 RALL_MEASUREMENT_BENCH("_Reference/quick", "quick", Path::kReference, 2.0);
 RALL_MEASUREMENT_BENCH("/quick", "quick", Path::kDefault, 2.0);
+RALL_MEASUREMENT_BENCH("_Lever/quick/fp32", "quick", Path::kFp32, 2.0);
 RALL_MEASUREMENT_BENCH("_Lever/quick/fp32_concurrent", "quick", Path::kFp32Concurrent, 2.0);
 RALL_MEASUREMENT_BENCH("_Lever/quick/bf16", "quick", Path::kBf16, 2.0);
 RALL_MEASUREMENT_BENCH("_Lever/quick/bf16_concurrent", "quick", Path::kBf16Concurrent, 2.0);

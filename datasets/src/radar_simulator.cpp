@@ -18,14 +18,14 @@ namespace {
 constexpr uint64_t kFrameStream = 10;
 constexpr double kSweepS = 0.25;  // one revolution at 4 Hz
 
-double db_to_power(double db) {
-  return std::pow(10.0, db / 10.0);
-}
-
 struct Deposit {
   int bin;
   float power;
 };
+
+double db_to_power(double db) {
+  return std::pow(10.0, db / 10.0);
+}
 
 // Where one traced ray leaves the world raster: per-step cell coordinates advance linearly.
 struct RayGeometry {
@@ -100,19 +100,27 @@ void add_azimuth_pedestal(cv::Mat& power, double gain, int halfwidth) {
   if (halfwidth <= 0 || gain <= 0.0) return;
   const int n = power.rows, bins = power.cols;
   // Prefix sums in double over the rows repeated three times: a running float sum would drift
-  // below zero next to strong returns.
-  std::vector<double> prefix(static_cast<std::size_t>(3 * n + 1) * bins, 0.0);
-  for (int r = 0; r < 3 * n; ++r) {
+  // below zero next to strong returns. Only rows first..last of the prefix are read; the ones
+  // before are summed without being kept (the same additions in the same order).
+  const int first = std::max(0, n - halfwidth), last = std::min(3 * n, 2 * n + halfwidth);
+  std::vector<double> prefix(static_cast<std::size_t>(last - first + 1) * bins, 0.0);
+  std::vector<double> running(static_cast<std::size_t>(bins), 0.0);
+  for (int r = 0; r < first; ++r) {
     const float* row = power.ptr<float>(r % n);
-    const double* prev = &prefix[static_cast<std::size_t>(r) * bins];
-    double* next = &prefix[static_cast<std::size_t>(r + 1) * bins];
+    for (int j = 0; j < bins; ++j) running[j] += row[j];
+  }
+  std::copy(running.begin(), running.end(), prefix.begin());
+  for (int r = first; r < last; ++r) {
+    const float* row = power.ptr<float>(r % n);
+    const double* prev = &prefix[static_cast<std::size_t>(r - first) * bins];
+    double* next = &prefix[static_cast<std::size_t>(r + 1 - first) * bins];
     for (int j = 0; j < bins; ++j) next[j] = prev[j] + row[j];
   }
   const double scale = gain / (2 * halfwidth + 1);
   cv::Mat pedestal(power.size(), CV_32F);
   for (int a = 0; a < n; ++a) {
-    const double* hi = &prefix[static_cast<std::size_t>(n + a + halfwidth + 1) * bins];
-    const double* lo = &prefix[static_cast<std::size_t>(n + a - halfwidth) * bins];
+    const double* hi = &prefix[static_cast<std::size_t>(n + a + halfwidth + 1 - first) * bins];
+    const double* lo = &prefix[static_cast<std::size_t>(n + a - halfwidth - first) * bins];
     float* out = pedestal.ptr<float>(a);
     for (int j = 0; j < bins; ++j) out[j] = static_cast<float>(scale * (hi[j] - lo[j]));
   }
@@ -139,12 +147,33 @@ void blur_azimuth_circularly(cv::Mat& field, double sigma_azimuths) {
   padded.rowRange(reach, reach + field.rows).copyTo(field);
 }
 
-uint8_t quantise(double counts, int saturation) {
-  const double n = std::floor(counts);
-  if (n < 1.0) return 0;
-  const double level = std::round(20.0 * std::log10(n) - 0.25);
-  return static_cast<uint8_t>(std::clamp(level, 0.0, static_cast<double>(saturation)));
+double quantised_level(double n) {  // n = floor(counts) >= 1
+  return std::round(20.0 * std::log10(n) - 0.25);
 }
+
+// round(20 log10(floor(counts)) - 0.25) clipped to [0, saturation] (0 below one count), by
+// looking up floor(counts) among the counts where each level starts: the level is monotone in
+// the counts, and each start is found with the formula itself, so the bytes are the formula's.
+class Quantiser {
+ public:
+  explicit Quantiser(int saturation) {
+    for (int level = 1; level <= saturation; ++level) {
+      double n = std::max(1.0, std::ceil(std::pow(10.0, (level - 0.25) / 20.0)) - 2.0);
+      while (quantised_level(n) < level) n += 1.0;
+      while (n > 1.0 && quantised_level(n - 1.0) >= level) n -= 1.0;
+      starts_.push_back(n);
+    }
+  }
+  uint8_t operator()(double counts) const {
+    const double n = std::floor(counts);
+    if (n < 1.0) return 0;
+    return static_cast<uint8_t>(std::upper_bound(starts_.begin(), starts_.end(), n) -
+                                starts_.begin());
+  }
+
+ private:
+  std::vector<double> starts_;  // starts_[L - 1]: the fewest counts quantised to level L
+};
 
 }  // namespace
 
@@ -328,11 +357,12 @@ PolarScan RadarSimulator::render(int frame, const core::Pose2& pose, double t_s,
                  cv::countNonZero(received != received));
   }
   const double gain = std::pow(10.0, p.gain_db / 20.0);
+  const Quantiser quantise(p.saturation_level);
   scan.intensities = cv::Mat(n_az, bins, CV_8UC1);
   for (int a = 0; a < n_az; ++a) {
     const float* in = received.ptr<float>(a);
     uint8_t* out = scan.intensities.ptr<uint8_t>(a);
-    for (int j = 0; j < bins; ++j) out[j] = quantise(std::sqrt(in[j]) * gain, p.saturation_level);
+    for (int j = 0; j < bins; ++j) out[j] = quantise(std::sqrt(in[j]) * gain);
   }
   return scan;
 }
