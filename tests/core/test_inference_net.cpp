@@ -5,20 +5,12 @@
 #include <torch/torch.h>
 
 #include "rall/core/nn/inference_net.hpp"
+#include "tiny_model_config.hpp"
 
 using namespace rall::core;
 using namespace rall::core::nn;
 
 namespace {
-
-// 128 px, four 32 px patches per side, 3^3 candidates: small and fast.
-ModelConfig small_config() {
-  ModelConfig c = preset_config("ablation-3");
-  c.image_px = 128;
-  c.patch_grid = 4;
-  c.res_m_per_px = 1.0;
-  return c;
-}
 
 struct Frame {
   torch::Tensor scan, map;
@@ -34,7 +26,7 @@ Frame structured_frame() {
 // A network with non-trivial batch-norm statistics, so the scores depend on the inputs.
 RallNet seeded_net() {
   torch::manual_seed(5);
-  RallNet net(small_config());
+  RallNet net(rall::test::tiny_model_config());
   torch::NoGradGuard no_grad;
   for (auto& buffer : net->named_buffers())
     if (buffer.key().find("running_var") != std::string::npos) buffer.value().fill_(0.5);

@@ -9,21 +9,12 @@
 #include "rall/core/nn/weights.hpp"
 #include "rall/core/tracking/measurement_model.hpp"
 #include "shared_data.hpp"
+#include "tiny_model_config.hpp"
 
 using namespace rall::core;
 using namespace rall::core::nn;
 
 namespace {
-
-// A small valid configuration: 128 px, four 32 px patches per side, 3^3 candidates.
-ModelConfig tiny_config() {
-  ModelConfig c = preset_config("ablation-3");
-  c.image_px = 128;
-  c.patch_grid = 4;
-  c.res_m_per_px = 1.0;
-  c.threads = 1;
-  return c;
-}
 
 // Structured inputs: a few bright blocks, the map a shifted copy of the scan.
 std::pair<torch::Tensor, torch::Tensor> fixed_batch(int64_t n, int64_t size) {
@@ -80,7 +71,7 @@ TEST(RallNet, OfficialWeightsWithoutThePatchNetworkAreRefusedByName) {
 }
 
 TEST(RallNet, MisShapedMissingAndExtraTensorsAreNamed) {
-  RallNet net(tiny_config());
+  RallNet net(rall::test::tiny_model_config());
   SafetensorsFile file;
   store_module_state(*net->embedding, file, "");
   file.tensors["lidar_nn.conv_down_1.net.0.weight"].shape = {8, 1, 9};  // same byte count
@@ -96,7 +87,7 @@ TEST(RallNet, MisShapedMissingAndExtraTensorsAreNamed) {
 }
 
 TEST(RallNet, ModelFilesRoundTripWithConfigAndBatchNormBuffers) {
-  const ModelConfig config = tiny_config();
+  const ModelConfig config = rall::test::tiny_model_config();
   RallNet net(config);
   const auto [scan, map] = fixed_batch(1, config.image_px);
   net->train();
@@ -123,7 +114,7 @@ cv::Mat image_of(const torch::Tensor& t) {
 // The tracker's measurement of one scan against several crops (the search embeds the scan
 // once) gives what the network gives on each pair.
 TEST(NetworkMeasurement, MeasureCropsMatchesTheNetworkOnEachCrop) {
-  const ModelConfig config = tiny_config();
+  const ModelConfig config = rall::test::tiny_model_config();
   torch::manual_seed(11);
   RallNet net(config);
   const auto [scans, maps] = fixed_batch(3, config.image_px);
@@ -156,7 +147,7 @@ TEST(NetworkMeasurement, MeasureCropsMatchesTheNetworkOnEachCrop) {
 }
 
 TEST(RallNet, DistributionIsNormalisedWithMeanAndVarianceOnTheGrid) {
-  const ModelConfig config = tiny_config();
+  const ModelConfig config = rall::test::tiny_model_config();
   RallNet net(config);
   net->eval();
   const auto [scan, map] = fixed_batch(2, config.image_px);
@@ -168,7 +159,7 @@ TEST(RallNet, DistributionIsNormalisedWithMeanAndVarianceOnTheGrid) {
 }
 
 TEST(RallNet, OneStepOnL1L2ReachesEveryConvolutionAndLowersTheLoss) {
-  const ModelConfig config = tiny_config();
+  const ModelConfig config = rall::test::tiny_model_config();
   torch::manual_seed(11);
   RallNet net(config);
   net->train();
