@@ -18,13 +18,6 @@ double peak_rss_mb() {
   return static_cast<double>(usage.ru_maxrss) / 1024.0;
 }
 
-// Achieved GFLOP/s, comparable with the roofline benchmarks' counter of the same name.
-void set_gflop_rate(benchmark::State& state, double flop_per_iteration) {
-  state.counters["gflop_per_s"] =
-      benchmark::Counter(flop_per_iteration * 1e-9 * static_cast<double>(state.iterations()),
-                         benchmark::Counter::kIsRate);
-}
-
 void BM_UNet(benchmark::State& state) {
   const int64_t size = state.range(0);
   torch::set_num_threads(static_cast<int>(state.range(1)));
@@ -34,7 +27,7 @@ void BM_UNet(benchmark::State& state) {
   const torch::Tensor input = torch::rand({1, 1, size, size});
   for (auto _ : state) benchmark::DoNotOptimize(unet(input).data_ptr());
   state.SetItemsProcessed(state.iterations() * size * size);
-  set_gflop_rate(state, rall::bench::unet_flop(size));
+  rall::bench::set_gflop_rate(state, rall::bench::unet_flop(size));
   state.counters["peak_rss_mb"] = peak_rss_mb();
 }
 BENCHMARK(BM_UNet)
@@ -53,7 +46,7 @@ void BM_PatchNet(benchmark::State& state) {
   const torch::Tensor difference = torch::randn({1, n, size, size});
   for (auto _ : state) benchmark::DoNotOptimize(net(difference).data_ptr());
   state.SetItemsProcessed(state.iterations() * n * size * size);
-  set_gflop_rate(state, rall::bench::patch_net_flop((size / 32) * (size / 32), n));
+  rall::bench::set_gflop_rate(state, rall::bench::patch_net_flop((size / 32) * (size / 32), n));
   state.counters["peak_rss_mb"] = peak_rss_mb();
 }
 BENCHMARK(BM_PatchNet)
@@ -98,7 +91,7 @@ void measurement_model(benchmark::State& state, const std::string& preset, Path 
     for (auto _ : state) benchmark::DoNotOptimize(inference.forward(scan, map).mean.data_ptr());
   }
   state.SetItemsProcessed(state.iterations());  // frames
-  set_gflop_rate(state, rall::bench::measurement_model_flop(config));
+  rall::bench::set_gflop_rate(state, rall::bench::measurement_model_flop(config));
   state.counters["peak_rss_mb"] = peak_rss_mb();
 }
 

@@ -20,9 +20,7 @@ void BM_Roofline_Gemm(benchmark::State& state) {
   const torch::Tensor a = torch::rand({n, n}).to(dtype_of(state.range(1)));
   const torch::Tensor b = torch::rand({n, n}).to(dtype_of(state.range(1)));
   for (auto _ : state) benchmark::DoNotOptimize(torch::mm(a, b).data_ptr());
-  state.counters["gflop_per_s"] = benchmark::Counter(
-      2.0 * static_cast<double>(n * n * n) * 1e-9 * static_cast<double>(state.iterations()),
-      benchmark::Counter::kIsRate);
+  rall::bench::set_gflop_rate(state, 2.0 * static_cast<double>(n * n * n));
 }
 BENCHMARK(BM_Roofline_Gemm)
     ->ArgsProduct({{1024, 2048}, {32, 16}, {1, 2}})
@@ -41,9 +39,7 @@ void BM_Roofline_Conv(benchmark::State& state) {
   conv->to(dtype_of(state.range(2)));
   const torch::Tensor x = torch::rand({1, c, h, h}).to(dtype_of(state.range(2)));
   for (auto _ : state) benchmark::DoNotOptimize(conv(x).data_ptr());
-  state.counters["gflop_per_s"] = benchmark::Counter(
-      rall::bench::conv_flop(c, c, 3, h, h) * 1e-9 * static_cast<double>(state.iterations()),
-      benchmark::Counter::kIsRate);
+  rall::bench::set_gflop_rate(state, rall::bench::conv_flop(c, c, 3, h, h));
 }
 BENCHMARK(BM_Roofline_Conv)
     ->ArgsProduct({{128}, {64}, {32, 16}, {1, 2}})

@@ -2,6 +2,8 @@
 // Multiply-add work of the networks, counted by hand from their layer tables (the appendix's
 // and core/src/nn/): 2 FLOP per multiply-add, convolutions only (norms, pools, activations are
 // memory traffic). Used for achieved GFLOP/s against the roofline benchmarks.
+#include <benchmark/benchmark.h>
+
 #include <cstdint>
 
 #include "rall/core/model_config.hpp"
@@ -43,6 +45,13 @@ inline double measurement_model_flop(const core::ModelConfig& c) {
   const int64_t s = c.image_px;
   const double heads = conv_flop(8, 1, 1, s, s) + 2 * conv_flop(8, 1, 3, s, s);
   return 3 * unet_flop(s) + heads + patch_net_flop(c.patch_grid * c.patch_grid, c.candidates());
+}
+
+// The counter `gflop_per_s` of the network and roofline benchmarks: achieved GFLOP/s.
+inline void set_gflop_rate(benchmark::State& state, double flop_per_iteration) {
+  state.counters["gflop_per_s"] =
+      benchmark::Counter(flop_per_iteration * 1e-9 * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
 }
 
 }  // namespace rall::bench

@@ -27,16 +27,17 @@ double uniform(std::mt19937_64& engine, double lo, double hi) {
 }  // namespace
 
 int run_search(const SearchArgs& args) {
+  const core::Precision precision = core::precision_from_name(args.precision);
   const core::ModelConfig config =
       args.measurement == "mad" ? core::load_config(args.preset.empty() ? "quick" : args.preset)
       : args.preset.empty()     ? core::model_file_config(args.weights)
                                 : core::load_config(args.preset);
   if (args.measurement == "net" && args.weights.empty())
     throw std::invalid_argument("--measurement net needs --weights");
-  const auto model = args.measurement == "net" ? core::make_network_measurement(
-                                                     args.weights, config, args.threads,
-                                                     {core::precision_from_name(args.precision)})
-                                               : core::make_mad_measurement(config, args.threads);
+  const auto model =
+      args.measurement == "net"
+          ? core::make_network_measurement(args.weights, config, args.threads, {precision})
+          : core::make_mad_measurement(config, args.threads);
   SequenceInputs inputs(args.sequence, config);
   const auto [first, end] =
       parse_frame_span(args.frames, static_cast<int>(inputs.sequence().size()));
@@ -75,9 +76,7 @@ int run_search(const SearchArgs& args) {
       {"radar_source", inputs.sequence().description().radar_source},
       {"measurement", args.measurement},
       {"weights", args.weights},
-      {"precision", args.measurement == "net"
-                        ? core::precision_name(core::precision_from_name(args.precision))
-                        : ""},
+      {"precision", args.measurement == "net" ? core::precision_name(precision) : ""},
       {"config", core::to_json(config)},
       {"search_range_m", args.range_m},
       {"search_range_deg", args.range_deg},

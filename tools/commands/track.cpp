@@ -61,6 +61,7 @@ Eigen::Matrix3d step_covariance(const TrackArgs& args) {
 }  // namespace
 
 int run_track(const TrackArgs& args) {
+  const core::Precision precision = core::precision_from_name(args.precision);
   if (args.filter != "kf" && args.filter != "mcl" && args.filter != "ro")
     throw std::invalid_argument("--filter must be kf, mcl or ro");
   if (args.measurement != "net" && args.measurement != "mad")
@@ -70,8 +71,7 @@ int run_track(const TrackArgs& args) {
   std::unique_ptr<core::MeasurementModel> model;
   if (measuring)
     model = args.measurement == "net"
-                ? core::make_network_measurement(args.weights, config, args.threads,
-                                                 {core::precision_from_name(args.precision)})
+                ? core::make_network_measurement(args.weights, config, args.threads, {precision})
                 : core::make_mad_measurement(config, args.threads);
   SequenceInputs inputs(args.sequence, config);
   const datasets::Sequence& sequence = inputs.sequence();
@@ -156,9 +156,7 @@ int run_track(const TrackArgs& args) {
   method.odometry = args.odometry;
   method.particles = args.filter == "mcl" ? args.particles : 0;
   method.threads = args.threads;
-  method.precision = measuring && args.measurement == "net"
-                         ? core::precision_name(core::precision_from_name(args.precision))
-                         : "";
+  method.precision = measuring && args.measurement == "net" ? core::precision_name(precision) : "";
   method.odom_sigma_m = args.odom_sigma_m;
   method.odom_sigma_deg = args.odom_sigma_deg;
   method.weights = measuring && args.measurement == "net" ? args.weights : "";
