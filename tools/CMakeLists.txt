@@ -11,6 +11,17 @@ add_library(rall_tools_lib STATIC
   lib/src/real_samples.cpp
   lib/src/real_radar_table.cpp
   lib/src/tracking_table.cpp
+  lib/src/tracking_table_document.cpp
+  lib/src/table_document.cpp
+  lib/src/reproduce_profiles.cpp
+  lib/src/reproduce_plan.cpp
+  lib/src/reproduce_slurm.cpp
+  lib/src/reproduce_tables.cpp
+  lib/src/paper_tables_tracking.cpp
+  lib/src/paper_tables_timing.cpp
+  lib/src/paper_tables_measurement.cpp
+  lib/src/box_plot.cpp
+  lib/src/pooled_tracking.cpp
 )
 target_include_directories(rall_tools_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib/include)
 target_link_libraries(rall_tools_lib
@@ -23,6 +34,8 @@ add_executable(rall
   main.cpp
   cli_datasets.cpp
   cli_localization.cpp
+  cli_reproduce.cpp
+  commands/reproduce.cpp
   commands/sequence_inputs.cpp
   commands/train.cpp
   commands/track.cpp

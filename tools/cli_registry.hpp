@@ -15,5 +15,7 @@ struct RegisteredCommand {
 std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app);
 // Training, tracking and search (tools/cli_localization.cpp).
 std::vector<RegisteredCommand> register_localization_commands(CLI::App& app);
+// Plan, merge and scale out the paper's runs (tools/cli_reproduce.cpp).
+std::vector<RegisteredCommand> register_reproduce_commands(CLI::App& app);
 
 }  // namespace rall::tools

@@ -172,6 +172,7 @@ int main(int argc, char** argv) {
 
   auto registered_commands = register_dataset_commands(app);
   for (auto& c : register_localization_commands(app)) registered_commands.push_back(c);
+  for (auto& c : register_reproduce_commands(app)) registered_commands.push_back(c);
 
   CLI11_PARSE(app, argc, argv);
   try {

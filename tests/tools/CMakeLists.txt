@@ -1,6 +1,7 @@
 rall_add_test(test_tools
   test_report_check.cpp
   test_tracking_table.cpp
+  test_table_document.cpp
   LIBS rall_tools_lib)
 
 # The RO table regenerated from the release data and checked against the committed baseline.
@@ -46,3 +47,18 @@ add_test(NAME real_radar_regression
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/real_radar.sh $<TARGET_FILE:rall>
                  ${RALL_SHARED_DATA_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/real_radar)
 set_tests_properties(real_radar_regression PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# rall reproduce plan: profiles, stages, the finished-job rule, Slurm scripts.
+rall_add_test(test_reproduce test_reproduce_plan.cpp LIBS rall_tools_lib)
+
+# The smoke profile end to end through GNU parallel, its figures against their baseline.
+add_test(NAME reproduce_smoke
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_smoke.sh $<TARGET_FILE:rall>
+                 ${RALL_SHARED_DATA_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/reproduce_smoke)
+set_tests_properties(reproduce_smoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)
+
+# The committed paper tables regenerate from the committed run reports.
+add_test(NAME paper_tables_regression
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paper_tables.sh $<TARGET_FILE:rall>
+                 ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/paper_tables)
+set_tests_properties(paper_tables_regression PROPERTIES TIMEOUT 300)

@@ -300,6 +300,22 @@ TEST_F(TrackingTable, RunWritesTheTableWithProvenanceAndTheMarkdown) {
   fs::remove_all(out);
 }
 
+TEST_F(TrackingTable, RunWritesTheBooktabsTable) {
+  const fs::path out = runs_.string() + "_out";
+  const fs::path paper = fs::path(RALL_SOURCE_DIR) / "results" / "paper_values.json";
+  ASSERT_EQ(run_table_tracking(runs_, out, paper), 0);
+  const json table = read_json(out / "tracking_table.json");
+  const std::string tex = read_text(out / "tracking_table.tex");
+  EXPECT_EQ(tex, render_booktabs(tracking_table_document(table, read_json(paper))));
+  EXPECT_NE(tex.find("\\caption{RMSE (m / \\textdegree{})}"), std::string::npos) << tex;
+  EXPECT_NE(tex.find("\\label{tab:tracking-timing}"), std::string::npos) << tex;
+  EXPECT_NE(tex.find("RaLL(F\\_L1+L2) & 2 & 2000 & 1 &"), std::string::npos) << tex;
+  // The paper's timing row under a rule of its own.
+  EXPECT_NE(tex.find("\\midrule\nPaper: RaLL (Nvidia Titan X GPU) &"), std::string::npos) << tex;
+  EXPECT_NE(tex.find("\\par\\footnotesize \\textbf{Simulated radar.}"), std::string::npos);
+  fs::remove_all(out);
+}
+
 TEST_F(TrackingTable, AMethodWithoutAColumnIsSkipped) {
   write({"i_mad_mcl", "oxford-sim-02", "mcl", "mad", nullptr, 9.0});
   const json table = build_tracking_table(runs_);

@@ -10,6 +10,8 @@
 #include "rall/datasets/pose_file.hpp"
 #include "rall/datasets/sequence.hpp"
 #include "rall/datasets/simulated_sequence.hpp"
+#include "rall/metrics/trajectory_io.hpp"
+#include "rall/tools/provenance.hpp"
 
 namespace rall::tools {
 
@@ -130,7 +132,16 @@ int run_dataset_build(const DatasetBuildArgs& args) {
   std::cout << "rall dataset build: " << named->name << " from " << named->release.name
             << (named->release.training_only ? " (training only)" : "") << ", about "
             << static_cast<int>((r.end - r.first) * mb_per_frame) << " MB of radar PNGs\n";
-  return simulate(r, args.out);
+  const int rc = simulate(r, args.out);
+  // The proof for `rall reproduce plan` that this build finished, with what it read.
+  std::vector<fs::path> inputs = {r.route_file, release / named->release.odom, info.image};
+  if (!args.params.empty()) inputs.emplace_back(args.params);
+  const nlohmann::json report = {{"sequence", named->name},
+                                 {"frames", {r.first, r.end}},
+                                 {"rendered", r.render_frames},
+                                 {"provenance", make_provenance(inputs, "simulated")}};
+  metrics::write_text_atomically(fs::path(args.out) / "build_report.json", report.dump(2) + "\n");
+  return rc;
 }
 
 int run_dataset_init(const DatasetInitArgs& args) {

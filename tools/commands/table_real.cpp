@@ -281,11 +281,11 @@ int run_table_real(const TableRealArgs& args) {
       "rows carry real and simulated statistics side by side; radar_source is per statistic";
   const fs::path out(args.out);
   fs::create_directories(out);
-  metrics::write_text_atomically(out / "real_radar.json", report.dump(2) + "\n");
-  metrics::write_text_atomically(out / "real_radar.md", real_radar_markdown(report));
+  write_table_files(out, "real_radar", report, real_radar_document(report));
   datasets::write_png_atomically(out / "real_radar.png", inputs_picture(blocks, places, simulated));
   std::cout << "rall table real: " << (out / "real_radar.json").string() << ", "
-            << (out / "real_radar.md").string() << "\n";
+            << (out / "real_radar.md").string() << ", " << (out / "real_radar.tex").string()
+            << "\n";
   return 0;
 }
 

@@ -54,13 +54,12 @@ int run_table_ro(const TableRoArgs& args) {
   table.erase("inputs");
 
   const fs::path out(args.out);
-  metrics::write_text_atomically(out / "ro_table.json", table.dump(2) + "\n");
-  metrics::write_text_atomically(out / "ro_table.md", render_ro_markdown(table, paper));
+  write_table_files(out, "ro_table", table, ro_table_document(table, paper));
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "rall table ro: " << table["rows"].size() << " rows, "
             << table["rows"]["All"]["frames"] << " frames in " << seconds << " s -> "
-            << (out / "ro_table.json").string() << ", " << (out / "ro_table.md").string() << "\n";
+            << (out / "ro_table.json").string() << ", .md, .tex\n";
   return 0;
 }
 

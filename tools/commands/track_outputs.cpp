@@ -96,6 +96,18 @@ void write_timings_csv(const fs::path& path, const std::vector<FrameTiming>& t, 
   metrics::write_text_atomically(path, s.str());
 }
 
+// Per frame: distance travelled, errors and the GT pose, so that pooled statistics and plots
+// need neither the sequence nor its map.
+void write_errors_csv(const fs::path& path, const TrackRecord& r, const ErrorsAlong& e, int first) {
+  std::ostringstream s;
+  s.precision(10);
+  s << "frame,distance_m,trans_error_m,rot_error_deg,gt_x_m,gt_y_m,gt_theta_rad\n";
+  for (std::size_t i = 0; i < e.trans_m.size(); ++i)
+    s << first + static_cast<int>(i) << "," << e.distance_m[i] << "," << e.trans_m[i] << ","
+      << e.rot_deg[i] << "," << r.gt[i].x << "," << r.gt[i].y << "," << r.gt[i].theta << "\n";
+  metrics::write_text_atomically(path, s.str());
+}
+
 void write_pictures(const fs::path& out, const SequenceInputs& inputs, const TrackMethod& method,
                     const TrackRecord& record, const ErrorsAlong& errors) {
   const std::string name = inputs.sequence().description().name;
@@ -107,6 +119,19 @@ void write_pictures(const fs::path& out, const SequenceInputs& inputs, const Tra
   const std::string tmp = (out / "track.tmp.png").string();
   if (!cv::imwrite(tmp, picture)) throw std::runtime_error("cannot write " + tmp);
   fs::rename(tmp, out / "track.png");
+  MapTrack coloured{method.label + " (colour: translation error)", record.estimates,
+                    cv::Scalar(0, 0, 230)};
+  coloured.colour_values = errors.trans_m;
+  coloured.colour_max = record.config.offset_range_m;  // the divergence bound
+  coloured.colour_label = "translation error [m]";
+  const cv::Mat by_error =
+      draw_tracks_on_map(inputs.map(), inputs.map_info(),
+                         {{"ground truth", record.gt, cv::Scalar(150, 150, 150)}, coloured},
+                         name + ": " + method.label + ", error along the track (" +
+                             inputs.sequence().description().radar_source + " radar)");
+  const std::string tmp_error = (out / "track_error.tmp.png").string();
+  if (!cv::imwrite(tmp_error, by_error)) throw std::runtime_error("cannot write " + tmp_error);
+  fs::rename(tmp_error, out / "track_error.png");
   LineSeries trans{"translation error [m]", errors.distance_m, errors.trans_m, {200, 80, 0}};
   LineSeries rot{"heading error [deg]", errors.distance_m, errors.rot_deg, {0, 0, 220}};
   plot_lines(out / "error.png", {trans, rot},
@@ -124,6 +149,7 @@ void write_track_outputs(const fs::path& out, const SequenceInputs& inputs,
   metrics::write_covariances(out / "cov.txt", record.covariances);
   write_timings_csv(out / "timings.csv", record.timings, first);
   const ErrorsAlong errors = errors_along(record);
+  write_errors_csv(out / "errors.csv", record, errors, first);
 
   const datasets::SequenceDescription& d = inputs.sequence().description();
   nlohmann::json report = metrics::evaluate_trajectory(

@@ -1,8 +1,9 @@
 #pragma once
 // What `rall track` writes: est.txt (release format, x y theta per frame), cov.txt (9 numbers
 // per frame), timings.csv, track.png (estimate and GT on the map), error.png (error along the
-// distance travelled) and report.json (the metrics module's evaluation plus method, timings,
-// divergence, NIS and provenance).
+// distance travelled), track_error.png (the estimate coloured by its error), errors.csv (per
+// frame: distance, errors, GT pose) and report.json (the metrics module's evaluation plus method,
+// timings, divergence, NIS and provenance).
 #include <filesystem>
 #include <string>
 #include <vector>

@@ -8,7 +8,9 @@
 #include "commands/sequence_inputs.hpp"
 #include "commands/simulate.hpp"
 #include "rall/core/training/trainer.hpp"
+#include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/line_plot.hpp"
+#include "rall/tools/provenance.hpp"
 
 namespace rall::tools {
 
@@ -127,6 +129,18 @@ int run_train(const TrainArgs& args) {
             << "\n";
   const auto result = core::training::train(config, o, data, run);
   plot_loss_curve(args.out);
+  // The proof for `rall reproduce plan` that this run finished, with what it read.
+  std::vector<fs::path> hashed = {fs::path(args.train) / "sequence.json"};
+  if (!args.init.empty()) hashed.emplace_back(args.init);
+  if (fs::exists(args.preset)) hashed.emplace_back(args.preset);
+  const nlohmann::json report = {{"stage", o.stage},
+                                 {"steps_done", result.steps_done},
+                                 {"early_stopped", result.early_stopped},
+                                 {"best_validation_error", result.best_validation_error},
+                                 {"best_step", result.best_step},
+                                 {"model", (fs::path(args.out) / "model.safetensors").string()},
+                                 {"provenance", make_provenance(hashed, data.radar_source)}};
+  metrics::write_text_atomically(fs::path(args.out) / "train_report.json", report.dump(2) + "\n");
   std::cout << "rall train: " << result.steps_done << " steps"
             << (result.early_stopped ? " (stopped: validation error plateaued)" : "")
             << ", best validation error " << result.best_validation_error << " at step "

@@ -9,16 +9,14 @@
 
 namespace rall::tools {
 
-namespace {
-
-double nice_step(double span) {
+double plot_tick_step(double span) {
   const double raw = span / 6.0;
   const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
   const double r = raw / magnitude;
   return (r < 1.5 ? 1 : r < 3.5 ? 2 : r < 7.5 ? 5 : 10) * magnitude;
 }
 
-std::string tick_text(double v) {
+std::string plot_tick_text(double v) {
   char buf[32];
   if (std::abs(v) >= 1e6 || (std::abs(v) < 0.01 && v != 0))
     std::snprintf(buf, sizeof buf, "%.3g", v);
@@ -26,6 +24,8 @@ std::string tick_text(double v) {
     std::snprintf(buf, sizeof buf, "%g", std::round(v * 1000) / 1000);
   return buf;
 }
+
+namespace {
 
 struct Range {
   double lo = std::numeric_limits<double>::max(), hi = -std::numeric_limits<double>::max();
@@ -72,10 +72,10 @@ void plot_lines(const std::filesystem::path& png, const std::vector<LineSeries>&
             std::lround(h - bottom - (y - ry.lo) / (ry.hi - ry.lo) * (h - top - bottom))));
   };
   const cv::Scalar grid(230, 230, 230), ink(60, 60, 60);
-  const double sx = nice_step(rx.hi - rx.lo);
+  const double sx = plot_tick_step(rx.hi - rx.lo);
   for (double g = std::ceil(rx.lo / sx) * sx; g <= rx.hi + 1e-9; g += sx) {
     cv::line(img, px(g, ry.lo), px(g, ry.hi), grid, 1);
-    cv::putText(img, tick_text(g), px(g, ry.lo) + cv::Point(-12, 20), cv::FONT_HERSHEY_SIMPLEX,
+    cv::putText(img, plot_tick_text(g), px(g, ry.lo) + cv::Point(-12, 20), cv::FONT_HERSHEY_SIMPLEX,
                 0.42, ink, 1, cv::LINE_AA);
   }
   std::vector<double> y_ticks;  // in plotted units
@@ -86,13 +86,14 @@ void plot_lines(const std::filesystem::path& png, const std::vector<LineSeries>&
         if (g >= ry.lo && g <= ry.hi) y_ticks.push_back(g);
       }
   } else {
-    const double sy = nice_step(ry.hi - ry.lo);
+    const double sy = plot_tick_step(ry.hi - ry.lo);
     for (double g = std::ceil(ry.lo / sy) * sy; g <= ry.hi + 1e-9; g += sy) y_ticks.push_back(g);
   }
   for (double g : y_ticks) {
     cv::line(img, px(rx.lo, g), px(rx.hi, g), grid, 1);
-    cv::putText(img, tick_text(o.log_y ? std::pow(10.0, g) : g), px(rx.lo, g) + cv::Point(-70, 5),
-                cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
+    cv::putText(img, plot_tick_text(o.log_y ? std::pow(10.0, g) : g),
+                px(rx.lo, g) + cv::Point(-70, 5), cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1,
+                cv::LINE_AA);
   }
   cv::rectangle(img, px(rx.lo, ry.hi), px(rx.hi, ry.lo), ink, 1);
 

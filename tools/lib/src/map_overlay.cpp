@@ -2,12 +2,46 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <opencv2/imgproc.hpp>
 
 #include "rall/core/map_crop.hpp"
 
 namespace rall::tools {
+
+namespace {
+
+// Turbo colour map (OpenCV's) at fraction f of its range, clipped to [0, 1].
+cv::Scalar scale_colour(double f) {
+  static const cv::Mat lut = [] {
+    cv::Mat ramp(1, 256, CV_8UC1), colours;
+    for (int i = 0; i < 256; ++i) ramp.at<uchar>(0, i) = static_cast<uchar>(i);
+    cv::applyColorMap(ramp, colours, cv::COLORMAP_TURBO);
+    return colours;
+  }();
+  const int i = static_cast<int>(std::lround(std::clamp(f, 0.0, 1.0) * 255.0));
+  const cv::Vec3b c = lut.at<cv::Vec3b>(0, i);
+  return {static_cast<double>(c[0]), static_cast<double>(c[1]), static_cast<double>(c[2])};
+}
+
+// A vertical colour bar at the right edge, 0 at the bottom, max at the top.
+void draw_colour_bar(cv::Mat& canvas, double max, const std::string& label) {
+  const int x = canvas.cols - 40, top = 40, height = std::max(60, canvas.rows / 3);
+  for (int i = 0; i < height; ++i)
+    cv::line(canvas, {x, top + i}, {x + 14, top + i},
+             scale_colour(1.0 - static_cast<double>(i) / (height - 1)), 1);
+  char text[32];
+  std::snprintf(text, sizeof text, ">=%.3g", max);
+  cv::putText(canvas, text, {x - 40, top - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1,
+              cv::LINE_AA);
+  cv::putText(canvas, "0", {x - 14, top + height}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1,
+              cv::LINE_AA);
+  cv::putText(canvas, label, {x - 110, top + height + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+              {0, 0, 0}, 1, cv::LINE_AA);
+}
+
+}  // namespace
 
 cv::Mat draw_tracks_on_map(const cv::Mat& map, const core::MapInfo& info,
                            const std::vector<MapTrack>& tracks, const std::string& title,
@@ -40,8 +74,17 @@ cv::Mat draw_tracks_on_map(const cv::Mat& map, const core::MapInfo& info,
   for (const MapTrack& t : tracks) {
     std::vector<cv::Point> line;
     for (const core::Pose2& p : t.poses) line.push_back(to_canvas(p));
-    cv::polylines(canvas, line, false, t.bgr, 2, cv::LINE_AA);
-    cv::line(canvas, {12, legend_y - 5}, {42, legend_y - 5}, t.bgr, 3);
+    const bool coloured = t.colour_values.size() == t.poses.size() && t.colour_max > 0.0;
+    if (coloured) {
+      for (std::size_t i = 1; i < line.size(); ++i)
+        cv::line(canvas, line[i - 1], line[i], scale_colour(t.colour_values[i] / t.colour_max), 3,
+                 cv::LINE_AA);
+      draw_colour_bar(canvas, t.colour_max, t.colour_label);
+    } else {
+      cv::polylines(canvas, line, false, t.bgr, 2, cv::LINE_AA);
+    }
+    cv::line(canvas, {12, legend_y - 5}, {42, legend_y - 5}, coloured ? scale_colour(0.5) : t.bgr,
+             3);
     cv::putText(canvas, t.label, {50, legend_y}, cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0}, 1,
                 cv::LINE_AA);
     legend_y += 24;

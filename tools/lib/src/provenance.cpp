@@ -8,6 +8,7 @@
 #include <fstream>
 #include <memory>
 #include <stdexcept>
+#include <thread>
 
 #ifndef RALL_VERSION
 #define RALL_VERSION "0.0.0"
@@ -36,7 +37,22 @@ std::string shell_quote(const std::string& s) {
   for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
 }
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) != 0) continue;
+    const auto colon = line.find(':');
+    if (colon != std::string::npos) return line.substr(line.find_first_not_of(" \t", colon + 1));
+  }
+  return "unknown";
+}
+
 }  // namespace
+
+nlohmann::json machine_description() {
+  return {{"cpu", cpu_model()}, {"logical_cores", std::thread::hardware_concurrency()}};
+}
 
 std::string sha256_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -95,9 +111,10 @@ nlohmann::json make_provenance(const std::vector<std::filesystem::path>& inputs,
                                const std::string& radar_source) {
   nlohmann::json hashes = nlohmann::json::object();
   for (const auto& path : inputs) hashes[path.string()] = sha256_file(path);
-  return {{"version", RALL_VERSION},        {"git_commit", git_commit()},
-          {"command", command_line()},      {"inputs", hashes},
-          {"created_utc", utc_timestamp()}, {"radar_source", radar_source}};
+  return {{"version", RALL_VERSION},         {"git_commit", git_commit()},
+          {"command", command_line()},       {"inputs", hashes},
+          {"created_utc", utc_timestamp()},  {"radar_source", radar_source},
+          {"machine", machine_description()}};
 }
 
 }  // namespace rall::tools

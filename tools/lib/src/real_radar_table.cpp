@@ -1,9 +1,9 @@
 #include "rall/tools/real_radar_table.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <random>
-#include <sstream>
 #include <stdexcept>
 
 namespace rall::tools {
@@ -28,23 +28,15 @@ double percentile(std::vector<double> v, double p) {
   return v[lo] + (at - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
-std::string fixed(double v, int digits) {
-  if (!std::isfinite(v)) return "–";
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
-
 std::string triple(const nlohmann::json& stats, const std::string& prefix, bool with_ci) {
   std::string out;
   for (int a = 0; a < 3; ++a) {
     const std::string key = prefix + kAxes[a];
-    out += (a ? " / " : "") + fixed(stats.at(key).get<double>(), 2);
+    out += (a ? " / " : "") + fixed_text(stats.at(key).get<double>(), 2);
     if (with_ci) {
       const auto& ci = stats.at("ci95_" + key);
-      out += " [" + fixed(ci[0].get<double>(), 2) + ", " + fixed(ci[1].get<double>(), 2) + "]";
+      out += " [" + fixed_text(ci[0].get<double>(), 2) + ", " + fixed_text(ci[1].get<double>(), 2) +
+             "]";
     }
   }
   return out;
@@ -56,26 +48,80 @@ const nlohmann::json* find_row(const nlohmann::json& rows, const std::string& ki
   return nullptr;
 }
 
-void write_gate(std::ostringstream& md, const nlohmann::json& place) {
+// Whether each network meets the RobotCar goal against MAD and zero prediction, one bullet each.
+std::vector<std::string> gate_bullets(const nlohmann::json& place) {
   const nlohmann::json* mad = find_row(place.at("rows"), "mad");
   const nlohmann::json* zero = find_row(place.at("rows"), "zero");
-  if (!mad || !zero) return;
+  if (!mad || !zero) return {};
+  const double ym = mad->at("real").at("mean_abs_y_m").get<double>();
+  const double tm = mad->at("real").at("mean_abs_theta_deg").get<double>();
+  const double yz = zero->at("real").at("mean_abs_y_m").get<double>();
+  const double tz = zero->at("real").at("mean_abs_theta_deg").get<double>();
+  std::vector<std::string> bullets;
   for (const auto& r : place.at("rows")) {
     if (r.at("kind") != "network") continue;
     const auto& m = r.at("real");
-    const double y = m.at("mean_abs_y_m").get<double>(),
-                 t = m.at("mean_abs_theta_deg").get<double>();
-    const double ym = mad->at("real").at("mean_abs_y_m").get<double>();
-    const double tm = mad->at("real").at("mean_abs_theta_deg").get<double>();
-    const double yz = zero->at("real").at("mean_abs_y_m").get<double>();
-    const double tz = zero->at("real").at("mean_abs_theta_deg").get<double>();
+    const double y = m.at("mean_abs_y_m").get<double>();
+    const double t = m.at("mean_abs_theta_deg").get<double>();
     const bool pass = y <= 0.6 * ym && t <= 0.6 * tm && y <= 0.5 * yz && t <= 0.5 * tz;
-    md << "- `" << r.at("method").get<std::string>() << "`: y " << fixed(y, 2)
-       << " m = " << fixed(y / ym, 2) << "x MAD, " << fixed(y / yz, 2) << "x zero; θ "
-       << fixed(t, 2) << "° = " << fixed(t / tm, 2) << "x MAD, " << fixed(t / tz, 2)
-       << "x zero (goal: <= 0.6x MAD and <= 0.5x zero in both): **" << (pass ? "met" : "not met")
-       << "**\n";
+    bullets.push_back("`" + r.at("method").get<std::string>() + "`: y " + fixed_text(y, 2) +
+                      " m = " + fixed_text(y / ym, 2) + "x MAD, " + fixed_text(y / yz, 2) +
+                      "x zero; θ " + fixed_text(t, 2) + "° = " + fixed_text(t / tm, 2) + "x MAD, " +
+                      fixed_text(t / tz, 2) +
+                      "x zero (goal: <= 0.6x MAD and <= 0.5x zero in both): **" +
+                      (pass ? "met" : "not met") + "**");
   }
+  return bullets;
+}
+
+// "tab:real-radar-" and the place's name and range, with only letters, digits and '-'.
+std::string place_label(const std::string& name, double range_m) {
+  std::string label = "tab:real-radar-";
+  for (char c : name + "-" + fixed_text(range_m, 0) + "m") {
+    label += std::isalnum(static_cast<unsigned char>(c)) ? c : '-';
+  }
+  return label;
+}
+
+TableSection place_section(const nlohmann::json& block, const nlohmann::json& place) {
+  const int scans = place.at("scans").get<int>();
+  TableSection section;
+  section.heading = place.at("name").get<std::string>() + ", offsets within ±" +
+                    fixed_text(block.at("range_m").get<double>(), 0) + " m / ±" +
+                    fixed_text(block.at("range_deg").get<double>(), 0) + "° (" +
+                    std::to_string(scans) + (scans == 1 ? " scan × " : " scans × ") +
+                    std::to_string(place.at("offsets_per_scan").get<int>()) + " offsets; " +
+                    place.at("sensor").get<std::string>() + ")";
+  section.label =
+      place_label(place.at("name").get<std::string>(), block.at("range_m").get<double>());
+  const nlohmann::json& ground_truth = place.at("ground_truth");
+  std::string truth = "Ground truth: " + ground_truth.at("method").get<std::string>();
+  if (ground_truth.contains("uncertainty_m")) {
+    truth += " (about ±" + fixed_text(ground_truth["uncertainty_m"].get<double>(), 1) + " m)";
+  }
+  section.paragraphs = {truth + "."};
+  TableGrid& grid = section.grid;
+  grid.header = {"method",
+                 "radar",
+                 "mean abs error [95 % CI]",
+                 "median abs",
+                 "within 1 m and 1°",
+                 "embedding corr. at truth"};
+  grid.align = {ColumnAlign::kLeft, ColumnAlign::kLeft,  ColumnAlign::kLeft,
+                ColumnAlign::kLeft, ColumnAlign::kRight, ColumnAlign::kRight};
+  for (const auto& row : place.at("rows")) {
+    if (!grid.rows.empty()) grid.rule_before_row.push_back(grid.rows.size());
+    for (const char* source : {"real", "simulated"}) {
+      const auto& s = row.at(source);
+      grid.rows.push_back(
+          {std::string(source) == "real" ? row.at("method").get<std::string>() : "", source,
+           triple(s, "mean_abs_", true), triple(s, "median_abs_", false),
+           fixed_text(s.at("fraction_within_1m_1deg").get<double>(), 2),
+           fixed_text(row.at("embedding_correlation").at(source).get<double>(), 3)});
+    }
+  }
+  if (place.at("dataset") == "RobotCar") section.bullets = gate_bullets(place);
+  return section;
 }
 
 }  // namespace
@@ -128,46 +174,25 @@ nlohmann::json offset_error_stats(const std::vector<std::vector<OffsetErrorXyt>>
   return j;
 }
 
-std::string real_radar_markdown(const nlohmann::json& report) {
-  std::ostringstream md;
-  md << "# Measurement on real radar\n\n"
-     << "Generated by `rall table real` from real_radar.json. Each real scan is measured at "
-        "offsets drawn uniformly over the block's range; the simulated rows are our simulator's "
-        "radar rendered at the same poses and measured at the same offsets (simulated radar, "
-        "not the datasets'). Errors are mean absolute x / y / θ (m, m, °) with 95 % bootstrap "
-        "intervals; the embedding correlation is that of the scan's and the map's embeddings "
-        "at the true pose (raw images for MAD and zero).\n";
+TableDocument real_radar_document(const nlohmann::json& report) {
+  TableDocument doc;
+  doc.title = "Measurement on real radar";
+  doc.intro = {
+      "Generated by `rall table real` from real_radar.json. Each real scan is measured at "
+      "offsets drawn uniformly over the block's range; the simulated rows are our simulator's "
+      "radar rendered at the same poses and measured at the same offsets (simulated radar, not "
+      "the datasets'). Errors are mean absolute x / y / θ (m, m, °) with 95 % bootstrap "
+      "intervals; the embedding correlation is that of the scan's and the map's embeddings at "
+      "the true pose (raw images for MAD and zero)."};
   for (const auto& block : report.at("blocks")) {
-    md << "\n## Offsets within ±" << fixed(block.at("range_m").get<double>(), 0) << " m / ±"
-       << fixed(block.at("range_deg").get<double>(), 0) << "°\n";
-    for (const auto& place : block.at("places")) {
-      md << "\n### " << place.at("name").get<std::string>() << " (" << place.at("scans").get<int>()
-         << (place.at("scans").get<int>() == 1 ? " scan × " : " scans × ")
-         << place.at("offsets_per_scan").get<int>() << " offsets; "
-         << place.at("sensor").get<std::string>() << ")\n\n"
-         << "Ground truth: " << place.at("ground_truth").at("method").get<std::string>();
-      if (place.at("ground_truth").contains("uncertainty_m"))
-        md << " (about ±" << fixed(place["ground_truth"]["uncertainty_m"].get<double>(), 1)
-           << " m)";
-      md << ".\n\n| method | radar | mean abs error [95 % CI] | median abs | within 1 m and 1° "
-            "| embedding corr. at truth |\n|---|---|---|---|---:|---:|\n";
-      for (const auto& row : place.at("rows")) {
-        for (const char* source : {"real", "simulated"}) {
-          const auto& s = row.at(source);
-          md << "| " << (std::string(source) == "real" ? row.at("method").get<std::string>() : "")
-             << " | " << source << " | " << triple(s, "mean_abs_", true) << " | "
-             << triple(s, "median_abs_", false) << " | "
-             << fixed(s.at("fraction_within_1m_1deg").get<double>(), 2) << " | "
-             << fixed(row.at("embedding_correlation").at(source).get<double>(), 3) << " |\n";
-        }
-      }
-      if (place.at("dataset") == "RobotCar") {
-        md << "\n";
-        write_gate(md, place);
-      }
-    }
+    for (const auto& place : block.at("places"))
+      doc.sections.push_back(place_section(block, place));
   }
-  return md.str();
+  return doc;
+}
+
+std::string real_radar_markdown(const nlohmann::json& report) {
+  return render_markdown(real_radar_document(report));
 }
 
 }  // namespace rall::tools

@@ -2,20 +2,15 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <fstream>
-#include <initializer_list>
 #include <iostream>
-#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
 #include <utility>
 
 #include "rall/metrics/input_error.hpp"
-#include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/provenance.hpp"
 
 namespace rall::tools {
@@ -24,12 +19,6 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 namespace {
-
-const char* const kOurRo = "Our RO";
-const char* const kMadKf = "MAD-KF";
-const char* const kMcl = "MCL(F_L1+L2)";
-const char* const kRall = "RaLL(F_L1+L2)";
-const char* const kRallL3 = "RaLL(F_L1+L2,L3)";
 
 const std::vector<std::string> kDatasetPrefixes = {"oxford", "dcc", "kaist", "riverside"};
 const std::vector<std::string> kDatasetNames = {"Oxford", "DCC", "KAIST", "Riverside"};
@@ -55,19 +44,20 @@ std::size_t dataset_rank(const std::string& sequence) {
 }  // namespace
 
 const std::vector<std::string>& tracking_columns() {
-  static const std::vector<std::string> columns = {kOurRo, kMadKf, kMcl, kRall, kRallL3};
+  static const std::vector<std::string> columns = {kOurRoColumn, kMadKfColumn, kMclColumn,
+                                                   kRallColumn, kRallL3Column};
   return columns;
 }
 
 std::optional<std::string> tracking_column(const std::string& filter,
                                            const std::string& measurement,
                                            const std::optional<std::string>& training) {
-  if (filter == "ro") return kOurRo;  // odometry alone: no measurement to tell apart
-  if (filter == "kf" && measurement == "mad") return kMadKf;
+  if (filter == "ro") return kOurRoColumn;  // odometry alone: no measurement to tell apart
+  if (filter == "kf" && measurement == "mad") return kMadKfColumn;
   if (measurement != "net") return std::nullopt;
-  if (filter == "mcl" && (!training || *training == "l12")) return kMcl;
-  if (filter == "kf" && training == "l12") return kRall;
-  if (filter == "kf" && training == "l12_l3") return kRallL3;
+  if (filter == "mcl" && (!training || *training == "l12")) return kMclColumn;
+  if (filter == "kf" && training == "l12") return kRallColumn;
+  if (filter == "kf" && training == "l12_l3") return kRallL3Column;
   return std::nullopt;
 }
 
@@ -334,298 +324,6 @@ json build_tracking_table(const fs::path& runs_dir) {
 
 namespace {
 
-std::string fixed(double v, int decimals = 2) {
-  if (std::isnan(v)) return "NaN";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
-  return buffer;
-}
-
-std::string number_text(const json& v, const char* null_text) {
-  if (v.is_number()) return fixed(v.get<double>());
-  return v.is_null() ? null_text : "–";
-}
-
-// "trans / rot" from two keys of `j`, a dash when `j` is not an object; a null is a NaN in our
-// reports and a dash in the paper's.
-std::string pair_text(const json& j, const char* trans_key, const char* rot_key,
-                      const char* null_text) {
-  if (!j.is_object()) return "–";
-  return number_text(j.value(trans_key, json()), null_text) + " / " +
-         number_text(j.value(rot_key, json()), null_text);
-}
-
-// paper_values[keys...], or null where a key is missing or a level is not an object.
-const json& lookup(const json& j, std::initializer_list<std::string> keys) {
-  static const json null;
-  const json* node = &j;
-  for (const std::string& key : keys) {
-    if (!node->is_object() || !node->contains(key)) return null;
-    node = &(*node)[key];
-  }
-  return *node;
-}
-
-bool paper_has_method(const json& paper_values, const std::string& column) {
-  const json& methods = lookup(paper_values, {"global_trajectory", "methods"});
-  return methods.is_array() && std::find(methods.begin(), methods.end(), column) != methods.end();
-}
-
-// The paper's row for the real sequence a run's sequence stands for, or null.
-json paper_row(const json& paper_values, const std::string& sequence) {
-  const auto name = paper_sequence_name(sequence);
-  return name ? lookup(paper_values, {"global_trajectory", "rows", *name}) : json();
-}
-
-// Runs whose radar is simulated, as "sequence / column (folder)".
-std::vector<std::string> simulated_runs(const json& table) {
-  std::vector<std::string> runs;
-  for (const auto& sequence : table.at("row_order")) {
-    for (const auto& item : table.at("rows").at(sequence.get<std::string>()).items()) {
-      if (item.value().value("radar_source", "") == "simulated") {
-        runs.push_back(sequence.get<std::string>() + " / " + item.key() + " (" +
-                       item.value().value("run", "") + ")");
-      }
-    }
-  }
-  return runs;
-}
-
-void write_simulated_note(std::ostream& md, const json& table) {
-  const std::string source = table.value("radar_source", "");
-  const char* scale_only =
-      " They are not the paper's data: the paper's columns are its real-radar results, shown "
-      "for scale only.\n\n";
-  if (source == "simulated") {
-    md << "> **Simulated radar.** These results are on simulated radar over the release's real "
-          "maps and trajectories."
-       << scale_only;
-  } else if (source == "mixed") {
-    md << "> **Partly simulated radar.** These runs are on simulated radar over the release's "
-          "real maps and trajectories: "
-       << join(simulated_runs(table), ", ") << "." << scale_only;
-  }
-}
-
-std::vector<std::string> distinct_alignments(const json& table) {
-  std::set<std::string> aligns;
-  for (const auto& row : table.at("rows")) {
-    for (const auto& cell : row) aligns.insert(cell.value("ate_align", "?"));
-  }
-  return {aligns.begin(), aligns.end()};
-}
-
-void write_intro(std::ostream& md, const json& table) {
-  const std::vector<std::string> aligns = distinct_alignments(table);
-  const bool papers_alignment = aligns == std::vector<std::string>{"none"};
-  md << "Generated by `rall table tracking` from " << table.at("inputs").size()
-     << " runs; do not edit by hand. Each cell is the absolute trajectory error, translation (m) "
-        "/ rotation (°), ATE alignment: "
-     << join(aligns, ", ")
-     << (papers_alignment ? " (the paper's convention)" : " (the paper's is none: not comparable)")
-     << ". \"Paper\": the paper's value for the corresponding real "
-        "sequence. MAD-KF is our non-learned baseline (the KF on a cost volume of mean "
-        "absolute differences between the raw scan and map) and is not in the paper. † marks a run "
-        "that diverged.\n\n";
-}
-
-void write_ate_header(std::ostream& md, const std::vector<std::string>& columns,
-                      const json& paper_values) {
-  md << "| Sequence | Paper's sequence |";
-  std::string rule = "|---|---|";
-  for (const std::string& column : columns) {
-    md << " " << column << " |";
-    rule += "---:|";
-    if (paper_has_method(paper_values, column)) {
-      md << " Paper |";
-      rule += "---:|";
-    }
-  }
-  md << "\n" << rule << "\n";
-}
-
-void write_ate_row(std::ostream& md, const std::string& sequence, const json& row,
-                   const std::vector<std::string>& columns, const json& paper_values,
-                   const char* trans_key, const char* rot_key) {
-  const json paper = paper_row(paper_values, sequence);
-  md << "| " << sequence << " | " << (paper.is_null() ? "–" : *paper_sequence_name(sequence));
-  for (const std::string& column : columns) {
-    const json cell = row.value(column, json());
-    md << " | " << pair_text(cell, trans_key, rot_key, "NaN")
-       << (cell.is_object() && cell.value("diverged", false) ? " †" : "");
-    if (paper_has_method(paper_values, column)) {
-      const json paper_cell = paper.is_object() ? paper.value(column, json()) : json();
-      md << " | " << pair_text(paper_cell, trans_key, rot_key, "–");
-    }
-  }
-  md << " |\n";
-}
-
-void write_ate_table(std::ostream& md, const json& table, const json& paper_values,
-                     const std::string& title, const char* trans_key, const char* rot_key) {
-  const auto columns = table.at("columns").get<std::vector<std::string>>();
-  md << "## " << title << " (m / °)\n\n";
-  write_ate_header(md, columns, paper_values);
-  for (const auto& sequence : table.at("row_order")) {
-    write_ate_row(md, sequence, table.at("rows").at(sequence.get<std::string>()), columns,
-                  paper_values, trans_key, rot_key);
-  }
-  md << "\n";
-}
-
-bool is_kf_column(const std::string& column) {
-  return column == kMadKf || column == kRall || column == kRallL3;
-}
-
-void write_nees_table(std::ostream& md, const json& table) {
-  std::vector<std::string> kf_columns;
-  for (const auto& column : table.at("columns").get<std::vector<std::string>>()) {
-    if (is_kf_column(column)) kf_columns.push_back(column);
-  }
-  if (kf_columns.empty()) return;
-  md << "## NEES of the KF variants (mean; 3 for a consistent filter over x, y, θ)\n\n"
-     << "| Sequence | " << join(kf_columns, " | ") << " |\n|---|";
-  for (std::size_t i = 0; i < kf_columns.size(); ++i) md << "---:|";
-  md << "\n";
-  for (const auto& sequence : table.at("row_order")) {
-    const json& row = table.at("rows").at(sequence.get<std::string>());
-    md << "| " << sequence.get<std::string>();
-    for (const std::string& column : kf_columns) {
-      const json mean = row.contains(column) ? row[column].value("nees_mean", json()) : json();
-      md << " | " << (mean.is_number() ? fixed(mean.get<double>()) : "–");
-    }
-    md << " |\n";
-  }
-  md << "\n";
-}
-
-// Whether RaLL(F_L1+L2,L3) <= RaLL(F_L1+L2) <= MCL(F_L1+L2) < Our RO holds by translation RMSE
-// over the columns the row has; a skipped column keeps the strictness of the links it spans,
-// which only the last (to Our RO) has.
-std::string ordering_verdict(const json& row) {
-  std::vector<std::pair<std::string, double>> chain;
-  for (const char* column : {kRallL3, kRall, kMcl, kOurRo}) {
-    if (!row.contains(column)) continue;
-    const json& rmse = row[column].at("trans_rmse_m");
-    chain.emplace_back(
-        column, rmse.is_number() ? rmse.get<double>() : std::numeric_limits<double>::quiet_NaN());
-  }
-  if (chain.size() < 2) return "cannot be checked (fewer than two of its columns)";
-  std::string values = chain[0].first + " " + fixed(chain[0].second);
-  std::vector<std::string> broken;
-  for (std::size_t i = 1; i < chain.size(); ++i) {
-    const auto& [lower, a] = chain[i - 1];
-    const auto& [upper, b] = chain[i];
-    const bool strict = upper == kOurRo;
-    values += (strict ? " < " : " ≤ ") + upper + " " + fixed(b);
-    if (strict ? !(a < b) : !(a <= b)) {
-      const char* op = std::isnan(a) || std::isnan(b) ? " vs " : strict ? " ≥ " : " > ";
-      // Enough decimals to show the difference (0.329 > 0.328, not 0.33 > 0.33).
-      int decimals = 2;
-      while (decimals < 6 && fixed(a, decimals) == fixed(b, decimals)) ++decimals;
-      broken.push_back(lower + " " + fixed(a, decimals) + op + upper + " " + fixed(b, decimals));
-    }
-  }
-  return broken.empty() ? "holds (" + values + ")" : "does not hold: " + join(broken, "; ");
-}
-
-void write_ordering(std::ostream& md, const json& table) {
-  md << "## The paper's ordering\n\nRaLL(F_L1+L2,L3) ≤ RaLL(F_L1+L2) ≤ MCL(F_L1+L2) < Our RO "
-        "by translation RMSE, over the columns present:\n\n";
-  for (const auto& sequence : table.at("row_order")) {
-    md << "- " << sequence.get<std::string>() << ": "
-       << ordering_verdict(table.at("rows").at(sequence.get<std::string>())) << "\n";
-  }
-  md << "\n";
-}
-
-// "inputs" (scan to cartesian, map crop) is optional: not every report times it apart.
-const std::vector<std::string> kModules = {"odometry", "inputs", "measurement", "filter", "total"};
-
-// "| runs | frames | threads | odometry | inputs | measurement | filter | total | Hz" of one
-// column: frame-weighted means over the runs that time each module; the runs' thread counts
-// ("?" for a report that predates them).
-std::string timing_cells(const json& table, const std::string& column) {
-  std::size_t runs = 0;
-  double frames = 0.0;
-  std::set<std::string> threads;
-  std::vector<double> sums(kModules.size(), 0.0), weights(kModules.size(), 0.0);
-  for (const auto& row : table.at("rows")) {
-    if (!row.contains(column)) continue;
-    const json& cell = row[column];
-    const double weight = cell.at("frames").get<double>();
-    const json& timing = cell.at("timing_ms_per_frame");
-    for (std::size_t m = 0; m < kModules.size(); ++m) {
-      if (!timing.contains(kModules[m])) continue;
-      sums[m] += weight * timing[kModules[m]].get<double>();
-      weights[m] += weight;
-    }
-    frames += weight;
-    ++runs;
-    const json& t = cell.value("threads", json(nullptr));
-    threads.insert(t.is_number_integer() ? std::to_string(t.get<int>()) : "?");
-  }
-  std::string thread_text;
-  for (const std::string& t : threads) thread_text += (thread_text.empty() ? "" : ", ") + t;
-  std::string out = " | " + std::to_string(runs) + " | " + fixed(frames, 0) + " | " +
-                    (thread_text.empty() ? "–" : thread_text);
-  for (std::size_t m = 0; m < kModules.size(); ++m) {
-    out += " | " + (weights[m] > 0.0 ? fixed(sums[m] / weights[m]) : std::string("–"));
-  }
-  const double total = weights.back() > 0.0 ? sums.back() / weights.back() : 0.0;
-  return out + " | " + (total > 0.0 ? fixed(1000.0 / total) : "–");
-}
-
-std::string paper_timing_row(const json& paper_values) {
-  const json& timing = lookup(paper_values, {"timing"});
-  if (!timing.is_object()) return "";
-  const json& modules = lookup(timing, {"modules"});
-  std::string out = "| Paper: RaLL (" + timing.value("device", std::string("?")) + ") | – | – | –";
-  // "": the paper does not time the inputs apart.
-  for (const char* key : {"our_ro_ms", "", "measurement_model_ms", "kf_ms", "total_ms"}) {
-    out += " | " + number_text(lookup(modules, {key}), "–");
-  }
-  const json& hz = lookup(timing, {"freq_hz"});
-  const json& total = lookup(modules, {"total_ms"});
-  if (hz.is_number()) return out + " | " + fixed(hz.get<double>()) + " |\n";
-  if (total.is_number() && total.get<double>() > 0.0) {
-    return out + " | " + fixed(1000.0 / total.get<double>()) + " |\n";
-  }
-  return out + " | – |\n";
-}
-
-void write_timing(std::ostream& md, const json& table, const json& paper_values) {
-  md << "## Timing (ms per frame)\n\n"
-     << "| Method | Runs | Frames | Threads | Odometry | Inputs | Measurement | Filter | Total | "
-        "Hz |\n"
-     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  for (const auto& column : table.at("columns").get<std::vector<std::string>>()) {
-    md << "| " << column << timing_cells(table, column) << " |\n";
-  }
-  md << paper_timing_row(paper_values)
-     << "\nOurs: frame-weighted means over each column's runs, as the runs recorded them "
-        "(inputs: the scan to cartesian and the map crop, where timed apart); Hz = 1000 / "
-        "total. The paper's modules are its RO, measurement model and KF, averaged over "
-        "Oxford-02 on its GPU.\n";
-}
-
-}  // namespace
-
-std::string render_tracking_markdown(const json& table, const json& paper_values) {
-  std::ostringstream md;
-  md << "# Global trajectories: radar localization on lidar maps\n\n";
-  write_simulated_note(md, table);
-  write_intro(md, table);
-  write_ate_table(md, table, paper_values, "RMSE", "trans_rmse_m", "rot_rmse_deg");
-  write_ate_table(md, table, paper_values, "Median", "trans_median_m", "rot_median_deg");
-  write_nees_table(md, table);
-  write_ordering(md, table);
-  write_timing(md, table, paper_values);
-  return md.str();
-}
-
-namespace {
-
 json read_paper_values(const fs::path& path) {
   if (path.empty()) return nullptr;
   std::ifstream in(path);
@@ -649,13 +347,10 @@ int run_table_tracking(const fs::path& runs_dir, const fs::path& out_dir,
   if (!paper.is_null()) inputs.push_back(paper_values_path);
   table["provenance"] = make_provenance(inputs, table.at("radar_source").get<std::string>());
 
-  const std::string markdown = render_tracking_markdown(table, paper);
-  metrics::write_text_atomically(out_dir / "tracking_table.json", table.dump(2) + "\n");
-  metrics::write_text_atomically(out_dir / "tracking_table.md", markdown);
+  write_table_files(out_dir, "tracking_table", table, tracking_table_document(table, paper));
   std::cout << "rall table tracking: " << table.at("inputs").size() << " runs, "
             << table.at("rows").size() << " sequences -> "
-            << (out_dir / "tracking_table.json").string() << ", "
-            << (out_dir / "tracking_table.md").string() << "\n";
+            << (out_dir / "tracking_table.json").string() << ", .md, .tex\n";
   return 0;
 }
 

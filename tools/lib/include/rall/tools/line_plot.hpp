@@ -19,6 +19,11 @@ struct LinePlotOptions {
   int width_px = 1000, height_px = 450;
 };
 
+// A round grid step (1, 2 or 5 times a power of ten) giving about six ticks over span, and a
+// tick's label; shared by the charts.
+double plot_tick_step(double span);
+std::string plot_tick_text(double v);
+
 // Throws std::invalid_argument when no series has a point; writes atomically.
 void plot_lines(const std::filesystem::path& png, const std::vector<LineSeries>& series,
                 const LinePlotOptions& options);

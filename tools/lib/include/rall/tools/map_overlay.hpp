@@ -3,6 +3,7 @@
 // overlaid on the map crop at its pose (map in blue, radar in yellow).
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -13,9 +14,16 @@
 namespace rall::tools {
 
 struct MapTrack {
+  MapTrack(std::string label_, std::vector<core::Pose2> poses_, cv::Scalar bgr_)
+      : label(std::move(label_)), poses(std::move(poses_)), bgr(bgr_) {}
   std::string label;
   std::vector<core::Pose2> poses;  // map frame
   cv::Scalar bgr;
+  // When one value per pose is given, the track is drawn in a colour scale from 0 (blue) to
+  // colour_max (red; larger values clip) instead of bgr, with a colour bar labelled colour_label.
+  std::vector<double> colour_values;
+  double colour_max = 0.0;
+  std::string colour_label;
 };
 
 // The map window around every track (plus margin_m), scaled to about size_px on its long side,

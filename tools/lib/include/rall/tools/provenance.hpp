@@ -15,6 +15,9 @@ std::string command_line();   // as recorded by set_command_line
 
 void set_command_line(int argc, char** argv);
 
+// {"cpu": the model name from /proc/cpuinfo, "logical_cores": N}: where a timing was measured.
+nlohmann::json machine_description();
+
 // radar_source: "real", "simulated" or "none" (no radar involved, e.g. trajectory files only).
 nlohmann::json make_provenance(const std::vector<std::filesystem::path>& inputs,
                                const std::string& radar_source);

@@ -1,13 +1,15 @@
 #pragma once
 // `rall table real`'s statistics and its Markdown: offset errors per scan (the network, MAD and
 // zero prediction on real scans and on simulated scans at the same poses and offsets) to mean,
-// median and a 95 % bootstrap interval over scans, and real_radar.md from real_radar.json.
+// median and a 95 % bootstrap interval over scans, and real_radar.md / .tex from real_radar.json.
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "rall/tools/table_document.hpp"
 
 namespace rall::tools {
 
@@ -21,7 +23,11 @@ using OffsetErrorXyt = std::array<double, 3>;
 nlohmann::json offset_error_stats(const std::vector<std::vector<OffsetErrorXyt>>& per_scan,
                                   uint64_t seed);
 
-// real_radar.md: one table per offset-range block and place, the verdict of the RobotCar gate.
+// real_radar.{md,tex} from real_radar.json: one table per offset-range block and place, with
+// how its ground truth was obtained, and the verdict of the RobotCar gate.
+TableDocument real_radar_document(const nlohmann::json& report);
+
+// render_markdown(real_radar_document(report)).
 std::string real_radar_markdown(const nlohmann::json& report);
 
 }  // namespace rall::tools

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "rall/metrics/report.hpp"
+#include "rall/tools/table_document.hpp"
 
 namespace rall::tools {
 
@@ -20,8 +21,12 @@ struct RoTableOptions {
 // every frame for ATE and every segment for KITTI.
 nlohmann::json build_ro_table(const RoTableOptions& options);
 
-// Markdown beside the paper's values (paper_values may be null: then no paper columns).
-// Rows whose ATE differs from the paper by more than `flag_threshold` are flagged.
+// The table beside the paper's values (paper_values may be null: then no paper values), with
+// rows whose ATE differs from the paper by more than `flag_threshold` flagged.
+TableDocument ro_table_document(const nlohmann::json& table, const nlohmann::json& paper_values,
+                                double flag_threshold = 0.01);
+
+// render_markdown(ro_table_document(table, paper_values, flag_threshold)).
 std::string render_ro_markdown(const nlohmann::json& table, const nlohmann::json& paper_values,
                                double flag_threshold = 0.01);
 

@@ -7,10 +7,18 @@
 #include <string>
 #include <vector>
 
+#include "rall/tools/table_document.hpp"
+
 namespace rall::tools {
 
-// The table's columns, in order: "Our RO", "MAD-KF", "MCL(F_L1+L2)", "RaLL(F_L1+L2)",
-// "RaLL(F_L1+L2,L3)".
+// The column names; tracking_columns() lists them in the table's order.
+inline constexpr char kOurRoColumn[] = "Our RO";
+inline constexpr char kMadKfColumn[] = "MAD-KF";
+inline constexpr char kMclColumn[] = "MCL(F_L1+L2)";
+inline constexpr char kRallColumn[] = "RaLL(F_L1+L2)";
+inline constexpr char kRallL3Column[] = "RaLL(F_L1+L2,L3)";
+
+// The table's columns, in order: Our RO, MAD-KF, MCL(F_L1+L2), RaLL(F_L1+L2), RaLL(F_L1+L2,L3).
 const std::vector<std::string>& tracking_columns();
 
 // The column of a run from its report's method (never from its label):
@@ -42,16 +50,26 @@ std::optional<std::string> paper_sequence_name(const std::string& sequence);
 // folders), and when no run is left.
 nlohmann::json build_tracking_table(const std::filesystem::path& runs_dir);
 
-// Markdown: RMSE and median tables (translation m / rotation °) with the paper's value for the
-// corresponding real sequence beside each paper method, a NEES table for the KF columns,
+// The document: RMSE and median tables (translation m / rotation °) with the paper's value for
+// the corresponding real sequence beside each paper method, a NEES table for the KF columns,
 // whether the paper's ordering by translation RMSE holds per sequence, and per-module timing
-// (frame-weighted over each column's runs) beside the paper's. A note at the top when any run's
-// radar is simulated. paper_values may be null: then no paper columns.
+// (frame-weighted over each column's runs) beside the paper's. The simulated-radar banner when
+// any run's radar is simulated. paper_values may be null: then no paper columns.
+TableDocument tracking_table_document(const nlohmann::json& table,
+                                      const nlohmann::json& paper_values);
+
+// render_markdown(tracking_table_document(table, paper_values)).
 std::string render_tracking_markdown(const nlohmann::json& table,
                                      const nlohmann::json& paper_values);
 
-// Writes out_dir/tracking_table.json (the table with "provenance") and out_dir/tracking_table.md
-// atomically; an empty paper_values_path means no paper columns. Returns 0.
+// Whether RaLL(F_L1+L2,L3) <= RaLL(F_L1+L2) <= MCL(F_L1+L2) < Our RO holds by translation RMSE
+// over the columns a table row ({column: cell}) has: "holds (...)", "does not hold: ..." naming
+// each broken link, or "cannot be checked (...)" with fewer than two of those columns.
+std::string ordering_verdict(const nlohmann::json& row);
+
+// Writes out_dir/tracking_table.json (the table with "provenance"), tracking_table.md and
+// tracking_table.tex (booktabs) atomically; an empty paper_values_path means no paper columns.
+// Returns 0.
 int run_table_tracking(const std::filesystem::path& runs_dir, const std::filesystem::path& out_dir,
                        const std::filesystem::path& paper_values_path);
 

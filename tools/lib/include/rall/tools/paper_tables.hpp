@@ -1,0 +1,68 @@
+#pragma once
+// The paper's tables beyond the global trajectories, each built from run reports (never typed)
+// beside the paper's values from paper_values.json: odometric drift, relative error by
+// distance, timing, efficiency, large offsets and the architecture ablation. Each builder
+// returns the data (JSON, units in the keys) and its document (Markdown and booktabs).
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "rall/tools/table_document.hpp"
+
+namespace rall::tools {
+
+struct PaperTable {
+  std::string stem;  // file name without extension, e.g. "odometric_drift"
+  nlohmann::json data;
+  TableDocument doc;
+};
+
+// One finished `rall track` run: its folder name, the table column its method maps to
+// (tracking_column) and its report.
+struct TrackRun {
+  std::string run;
+  std::string column;
+  nlohmann::json report;
+};
+
+// Every subfolder of track_dir with a report.json whose method has a column; others skipped.
+std::vector<TrackRun> read_track_runs(const std::filesystem::path& track_dir);
+
+// KITTI drift of the localized tracks on RobotCar sequences, pooled over segments: over
+// 100-800 m (the paper's text) and over 100 m only (its caption), beside the paper's rows.
+PaperTable drift_table(const std::vector<TrackRun>& runs, const nlohmann::json& paper_values);
+
+// RPG relative error (rpg_trajectory_evaluation's default distances, recorded) on DCC-02 and
+// Riverside-02, beside PhaRaO and the paper's RaLL.
+PaperTable relative_error_table(const std::vector<TrackRun>& runs,
+                                const nlohmann::json& paper_values);
+
+// Milliseconds per frame per module and method (frame-weighted), threads, precision and the
+// machines the runs recorded, beside the paper's GPU timing.
+PaperTable timing_table(const std::vector<TrackRun>& runs, const nlohmann::json& paper_values);
+
+// The literature's rates beside ours, measured.
+PaperTable efficiency_table(const std::vector<TrackRun>& runs, const nlohmann::json& paper_values);
+
+// `rall search` reports pooled per dataset group (RobotCar: oxford-*, MulRan: the others) and
+// measurement, beside RSL-Net, PASED and the paper's RaLL; real_reports: `rall table real`
+// reports whose rows give the same model's real-radar error (may be empty).
+PaperTable large_offsets_table(const std::vector<nlohmann::json>& search_reports,
+                               const std::vector<nlohmann::json>& real_reports,
+                               const nlohmann::json& paper_values);
+
+// Variants A-D: each {"variant", "F_m", "F_p", "DKF", "weights" (as the real table names
+// them), "train_reports": [...]} and one `rall table real` report over their weights.
+PaperTable architecture_ablation_table(const std::vector<nlohmann::json>& variants,
+                                       const nlohmann::json& real_report,
+                                       const nlohmann::json& paper_values);
+
+// The real-radar measurement figures (RobotCar sample, MulRan frame; real and simulated at the
+// same poses) of the models behind the tracking columns: a section for the global table.
+// column_weights: column -> weights path as the real report names it.
+TableSection real_radar_beside_section(
+    const nlohmann::json& real_report,
+    const std::vector<std::pair<std::string, std::string>>& column_weights);
+
+}  // namespace rall::tools

@@ -1,0 +1,20 @@
+#pragma once
+// The global table's pooled rows (RobotCar-all, MulRan-all, All): ATE RMSE and median over the
+// frames of every sequence of a group, from each run's per-frame errors (errors.csv).
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "rall/tools/table_document.hpp"
+
+namespace rall::tools {
+
+// {group: {column: {"trans_rmse_m", "rot_rmse_deg", "trans_median_m", "rot_median_deg",
+// "frames", "sequences": [...]}}} over the run folders of track_dir that have report.json and
+// errors.csv; groups without runs are absent. Throws metrics::InputError naming a malformed
+// errors.csv and its line.
+nlohmann::json pooled_tracking_rows(const std::filesystem::path& track_dir);
+
+// The pooled rows beside the paper's (global_trajectory.rows["RobotCar-all"] ...).
+TableSection pooled_rows_section(const nlohmann::json& pooled, const nlohmann::json& paper_values);
+
+}  // namespace rall::tools

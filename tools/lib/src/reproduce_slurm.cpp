@@ -1,0 +1,87 @@
+// `rall reproduce slurm`: one sbatch array per stage of a plan, chained with afterany.
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "rall/metrics/input_error.hpp"
+#include "rall/metrics/trajectory_io.hpp"
+#include "rall/tools/reproduce_plan.hpp"
+
+namespace rall::tools {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::size_t count_lines(const fs::path& file) {
+  std::ifstream in(file);
+  std::size_t lines = 0;
+  std::string line;
+  while (std::getline(in, line))
+    if (!line.empty()) ++lines;
+  return lines;
+}
+
+std::string stage_script(const fs::path& runs, int stage, std::size_t tasks, int cpus,
+                         const SlurmOptions& o) {
+  const std::string jobs = (runs / ("jobs-" + std::to_string(stage) + ".txt")).string();
+  std::string s = "#!/usr/bin/env bash\n";
+  s += "# Stage " + std::to_string(stage) + " of the plan in " + runs.string() +
+       ": task i runs line i of jobs-" + std::to_string(stage) + ".txt.\n";
+  s += "#SBATCH --job-name=rall-stage-" + std::to_string(stage) + "\n";
+  s += "#SBATCH --array=1-" + std::to_string(tasks) + "\n";
+  s += "#SBATCH --cpus-per-task=" + std::to_string(cpus) + "\n";
+  s += "#SBATCH --mem=" + o.memory + "\n";
+  s += "#SBATCH --time=" + o.time_limit + "\n";
+  if (!o.partition.empty()) s += "#SBATCH --partition=" + o.partition + "\n";
+  s += "#SBATCH --output=" + (runs / "logs" / "slurm-%A_%a.out").string() + "\n";
+  s += "set -euo pipefail\n";
+  s += "line=$(sed -n \"${SLURM_ARRAY_TASK_ID}p\" '" + jobs + "')\n";
+  s += "[ -n \"$line\" ] || { echo \"no line ${SLURM_ARRAY_TASK_ID} in " + jobs +
+       "\" >&2; exit 2; }\n";
+  s += "exec bash -c \"$line\"\n";
+  return s;
+}
+
+}  // namespace
+
+std::vector<fs::path> write_slurm_scripts(const fs::path& runs, const SlurmOptions& o) {
+  const fs::path plan_file = runs / "plan.json";
+  std::ifstream in(plan_file);
+  if (!in)
+    metrics::throw_input_error(plan_file.string(), 0,
+                               "no plan here (run `rall reproduce plan --out RUNS` first)");
+  const nlohmann::json plan = nlohmann::json::parse(in, nullptr, false);
+  if (plan.is_discarded() || !plan.contains("stages"))
+    metrics::throw_input_error(plan_file.string(), 0, "not a plan (no \"stages\")");
+  const int stages = plan.at("stages").get<int>();
+  const int cpus = o.cpus_per_task > 0 ? o.cpus_per_task : plan.value("threads_per_job", 1);
+  const fs::path dir = runs / "slurm";
+  std::vector<fs::path> written;
+  std::string submit =
+      "#!/usr/bin/env bash\n"
+      "# Submits every stage of the plan that has jobs left, each after the one before has\n"
+      "# ended (afterany: a failed task does not stall the next stage; `rall reproduce tables`\n"
+      "# merges what finished and lists the rest). Rerun `rall reproduce plan` first to drop\n"
+      "# finished jobs.\n"
+      "set -euo pipefail\n"
+      "cd \"$(dirname \"$0\")\"\n"
+      "previous=\"\"\n";
+  for (int k = 0; k < stages; ++k) {
+    const std::size_t tasks = count_lines(runs / ("jobs-" + std::to_string(k) + ".txt"));
+    if (tasks == 0) continue;
+    const std::string name = "stage-" + std::to_string(k) + ".sbatch";
+    metrics::write_text_atomically(dir / name, stage_script(fs::absolute(runs), k, tasks, cpus, o));
+    written.push_back(dir / name);
+    submit += "id=$(sbatch --parsable ${previous:+--dependency=afterany:$previous} " + name +
+              ")\nprevious=${id%%;*}\necho \"stage " + std::to_string(k) + ": job $previous (" +
+              std::to_string(tasks) + " tasks)\"\n";
+  }
+  metrics::write_text_atomically(dir / "submit.sh", submit);
+  fs::permissions(dir / "submit.sh", fs::perms::owner_exec | fs::perms::group_exec,
+                  fs::perm_options::add);
+  written.push_back(dir / "submit.sh");
+  return written;
+}
+
+}  // namespace rall::tools

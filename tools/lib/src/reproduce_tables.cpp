@@ -1,0 +1,265 @@
+// `rall reproduce tables`: the plan's finished runs merged into every table, plots and the list
+// of what is still missing.
+#include "rall/tools/reproduce_tables.hpp"
+
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+
+#include "rall/metrics/input_error.hpp"
+#include "rall/metrics/trajectory_io.hpp"
+#include "rall/tools/box_plot.hpp"
+#include "rall/tools/paper_tables.hpp"
+#include "rall/tools/pooled_tracking.hpp"
+#include "rall/tools/provenance.hpp"
+#include "rall/tools/reproduce_plan.hpp"
+#include "rall/tools/tracking_table.hpp"
+
+namespace rall::tools {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+json read_json_file(const fs::path& path, bool required) {
+  std::ifstream in(path);
+  if (!in) {
+    if (required) metrics::throw_input_error(path.string(), 0, "not found or unreadable");
+    return nullptr;
+  }
+  json j = json::parse(in, nullptr, false);
+  if (j.is_discarded()) metrics::throw_input_error(path.string(), 0, "not valid JSON");
+  return j;
+}
+
+// A box plot when some group has a value (a smoke run's 50 frames have no 100 m segment).
+void plot_if_any(const fs::path& png, const std::vector<BoxGroup>& groups,
+                 const BoxPlotOptions& options, const fs::path& out,
+                 ReproduceTablesSummary& summary) {
+  bool any = false;
+  for (const BoxGroup& g : groups) any = any || !g.values.empty();
+  if (!any) return;
+  plot_boxes(png, groups, options);
+  summary.tables.push_back(png.lexically_relative(out).string());
+}
+
+struct JobStatus {
+  json job;  // from plan.json
+  bool finished = false;
+  std::string why;
+};
+
+std::vector<JobStatus> job_statuses(const fs::path& runs, const json& plan) {
+  std::vector<JobStatus> out;
+  for (const json& j : plan.at("jobs")) {
+    PlannedJob job;
+    job.id = j.at("id").get<std::string>();
+    job.args = j.at("args").get<std::vector<std::string>>();
+    job.report = j.at("report").get<std::string>();
+    JobStatus s{j, false, ""};
+    s.finished = job_is_finished(job, runs, &s.why, InputCheck::kWherePresent);
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+std::vector<fs::path> report_paths(const std::vector<JobStatus>& jobs, const fs::path& runs,
+                                   const std::string& kind) {
+  std::vector<fs::path> out;
+  for (const JobStatus& s : jobs)
+    if (s.finished && s.job.at("kind") == kind)
+      out.push_back(runs / s.job.at("report").get<std::string>());
+  return out;
+}
+
+void write_table(const fs::path& out, PaperTable t, const std::vector<fs::path>& inputs,
+                 ReproduceTablesSummary& summary) {
+  t.data["provenance"] = make_provenance(inputs, t.data.value("radar_source", "none"));
+  write_table_files(out, t.stem, t.data, t.doc);
+  summary.tables.push_back(t.stem + ".{json,md,tex}");
+}
+
+// The model files the plan's track jobs pin, by column (as `rall table real` names them).
+std::vector<std::pair<std::string, std::string>> column_models(const json& plan) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::set<std::string> seen;
+  for (const json& j : plan.at("jobs")) {
+    if (j.at("kind") != "track") continue;
+    const std::string column = j["meta"].value("method", "");
+    if (column == kOurRoColumn || !seen.insert(column).second) continue;
+    const std::string model = j["meta"].value("model", "");
+    out.emplace_back(column, model.empty() ? "" : "models/" + model + "/model.safetensors");
+  }
+  return out;
+}
+
+void write_global(const fs::path& runs, const fs::path& out, const json& plan,
+                  const std::vector<JobStatus>& jobs, const json& paper,
+                  ReproduceTablesSummary& summary, bool plots) {
+  const auto track_reports = report_paths(jobs, runs, "track");
+  if (track_reports.empty()) return;
+  json table = build_tracking_table(runs / "track");
+  table["pooled_rows"] = pooled_tracking_rows(runs / "track");
+  table["odometry"] = plan.value("odometry", "icp");
+  TableDocument doc = tracking_table_document(table, paper);
+  doc.title = "Global trajectories: radar localization on lidar maps";
+  doc.sections.insert(doc.sections.begin() + std::min<std::size_t>(2, doc.sections.size()),
+                      pooled_rows_section(table["pooled_rows"], paper));
+  doc.intro.push_back("The filter is driven by " +
+                      std::string(table["odometry"] == "icp" ? "our ICP radar odometry (`icp`)"
+                                                             : "the release's odometry (`file`)") +
+                      ", as every run's report records (`method.odometry`).");
+  std::vector<fs::path> inputs = track_reports;
+  const auto real = report_paths(jobs, runs, "real");
+  for (const fs::path& r : real) {
+    const json report = read_json_file(r, true);
+    if (report.contains("blocks") && r.parent_path().filename() == "models") {
+      doc.sections.push_back(real_radar_beside_section(report, column_models(plan)));
+      table["real_radar_beside"] = r.lexically_relative(runs).string();
+      inputs.push_back(r);
+    }
+  }
+  write_table(out, {"global_trajectory", table, doc}, inputs, summary);
+  if (!plots) return;
+  std::map<std::string, BoxGroup> by_column;
+  for (const auto& [sequence, row] : table.at("rows").items())
+    for (const auto& [column, cell] : row.items())
+      if (cell.value("trans_rmse_m", json()).is_number())
+        by_column[column].values.push_back(cell["trans_rmse_m"].get<double>());
+  std::vector<BoxGroup> groups;
+  for (const std::string& c : tracking_columns())
+    if (by_column.count(c)) groups.push_back({c, by_column[c].values});
+  plot_if_any(out / "plots" / "global_trajectory_rmse.png", groups,
+              {"ATE RMSE per sequence and method (" + table.value("radar_source", "") + " radar)",
+               "translation RMSE [m]", true},
+              out, summary);
+}
+
+void write_tracking_tables(const fs::path& runs, const fs::path& out,
+                           const std::vector<JobStatus>& jobs, const json& paper,
+                           ReproduceTablesSummary& summary, bool plots) {
+  const auto inputs = report_paths(jobs, runs, "track");
+  if (inputs.empty()) return;
+  const std::vector<TrackRun> track_runs = read_track_runs(runs / "track");
+  PaperTable drift = drift_table(track_runs, paper);
+  if (plots && !drift.data["per_sequence"].empty()) {
+    std::map<std::string, std::vector<double>> values;
+    for (const auto& [sequence, row] : drift.data["per_sequence"].items())
+      for (const auto& [column, cell] : row.items())
+        if (cell["kitti_100_800m"].is_object())
+          values[column].push_back(cell["kitti_100_800m"]["trans_pct"].get<double>());
+    std::vector<BoxGroup> groups;
+    for (const std::string& c : tracking_columns())
+      if (values.count(c)) groups.push_back({c, values[c]});
+    plot_if_any(out / "plots" / "odometric_drift.png", groups,
+                {"KITTI drift (100-800 m) per RobotCar sequence", "translation drift [%]", true},
+                out, summary);
+  }
+  write_table(out, std::move(drift), inputs, summary);
+  write_table(out, relative_error_table(track_runs, paper), inputs, summary);
+  write_table(out, timing_table(track_runs, paper), inputs, summary);
+  write_table(out, efficiency_table(track_runs, paper), inputs, summary);
+}
+
+void write_offsets(const fs::path& runs, const fs::path& out, const std::vector<JobStatus>& jobs,
+                   const json& paper, ReproduceTablesSummary& summary, bool plots) {
+  const auto paths = report_paths(jobs, runs, "search");
+  if (paths.empty()) return;
+  std::vector<json> reports, real;
+  for (const fs::path& p : paths) reports.push_back(read_json_file(p, true));
+  std::vector<fs::path> inputs = paths;
+  for (const fs::path& p : report_paths(jobs, runs, "real")) {
+    real.push_back(read_json_file(p, true));
+    inputs.push_back(p);
+  }
+  write_table(out, large_offsets_table(reports, real, paper), inputs, summary);
+  if (!plots) return;
+  std::map<std::string, std::vector<double>> errors;  // "<group> <measurement> <axis>"
+  for (const json& r : reports) {
+    const std::string prefix =
+        (r.value("sequence", "").rfind("oxford", 0) == 0 ? "RobotCar " : "MulRan ") +
+        r.value("measurement", std::string("?"));
+    for (const json& s : r.value("samples", json::array()))
+      for (int axis = 0; axis < 2; ++axis)
+        errors[prefix + (axis == 0 ? " x" : " y")].push_back(std::abs(
+            s["found_offset"][axis].get<double>() - s["truth_offset"][axis].get<double>()));
+  }
+  std::vector<BoxGroup> groups;
+  for (auto& [label, values] : errors) groups.push_back({label, values});
+  plot_if_any(out / "plots" / "large_offsets.png", groups,
+              {"Large offsets (+-18 m): absolute error per sample", "abs. error [m]", true}, out,
+              summary);
+}
+
+void write_ablation(const fs::path& runs, const fs::path& out, const std::vector<JobStatus>& jobs,
+                    const json& paper, ReproduceTablesSummary& summary) {
+  json real = nullptr;
+  std::vector<fs::path> inputs;
+  for (const JobStatus& s : jobs)
+    if (s.finished && s.job.at("kind") == "real" &&
+        s.job["meta"].value("table", "") == "architecture_ablation") {
+      inputs.push_back(runs / s.job.at("report").get<std::string>());
+      real = read_json_file(inputs.back(), true);
+    }
+  std::vector<json> variants;
+  for (const JobStatus& s : jobs) {
+    if (s.job.at("kind") != "train" || !s.job["meta"].contains("F_m")) continue;
+    json v = s.job["meta"];
+    const fs::path report = runs / s.job.at("report").get<std::string>();
+    v["weights"] =
+        fs::path(s.job.at("report").get<std::string>()).parent_path() / "model.safetensors";
+    v["train_reports"] = json::array();
+    if (s.finished) {
+      v["train_reports"].push_back(read_json_file(report, true));
+      inputs.push_back(report);
+    }
+    variants.push_back(v);
+  }
+  if (variants.empty() || inputs.empty()) return;
+  write_table(out, architecture_ablation_table(variants, real, paper), inputs, summary);
+}
+
+}  // namespace
+
+ReproduceTablesSummary reproduce_tables(const fs::path& runs, const fs::path& out,
+                                        const fs::path& paper_values, bool plots) {
+  const json plan = read_json_file(runs / "plan.json", true);
+  if (!plan.contains("jobs"))
+    metrics::throw_input_error((runs / "plan.json").string(), 0, "not a plan (no \"jobs\")");
+  const json paper = paper_values.empty() ? json(nullptr) : read_json_file(paper_values, true);
+  const std::vector<JobStatus> jobs = job_statuses(runs, plan);
+  ReproduceTablesSummary summary;
+  json missing = json::array();
+  for (const JobStatus& s : jobs) {
+    ++summary.planned;
+    if (s.finished) {
+      ++summary.finished;
+      continue;
+    }
+    summary.missing.push_back(s.job.at("id").get<std::string>() + ": " + s.why);
+    missing.push_back({{"id", s.job.at("id")}, {"why", s.why}, {"command", s.job.at("command")}});
+  }
+  fs::create_directories(out);
+  write_global(runs, out, plan, jobs, paper, summary, plots);
+  write_tracking_tables(runs, out, jobs, paper, summary, plots);
+  write_offsets(runs, out, jobs, paper, summary, plots);
+  write_ablation(runs, out, jobs, paper, summary);
+  metrics::write_text_atomically(
+      out / "missing_runs.json",
+      json{{"profile", plan.value("profile", "")},
+           {"planned", summary.planned},
+           {"finished", summary.finished},
+           {"missing", missing},
+           {"not_planned",
+            {{"configuration_ablation",
+              "no profile yet: the grids 3^3 (+-2 m), 7^3 and 9^3 (+-6 m) need the measurement "
+              "evaluated at a grid other than the model's; the paper gives this ablation only "
+              "as a figure"}}}}
+              .dump(2) +
+          "\n");
+  return summary;
+}
+
+}  // namespace rall::tools
