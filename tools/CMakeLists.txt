@@ -20,6 +20,7 @@ add_library(rall_tools_lib STATIC
   lib/src/paper_tables_tracking.cpp
   lib/src/paper_tables_timing.cpp
   lib/src/paper_tables_measurement.cpp
+  lib/src/paper_tables_config.cpp
   lib/src/box_plot.cpp
   lib/src/pooled_tracking.cpp
 )

@@ -91,7 +91,10 @@ TEST(ReproducePlan, ProfilesHaveTheirJobsInConsistentStages) {
   ablation_options.train_steps = 40;
   const ReproducePlan ablation = make_reproduce_plan(ablation_options);
   expect_stages_consistent(ablation);
-  EXPECT_EQ(count_kind(ablation, JobKind::kTrain), 5u);  // warm start, A, B, C, D
+  // The warm start, A, B, C, D and the models of the grids 3^3, 7^3, 9^3.
+  EXPECT_EQ(count_kind(ablation, JobKind::kTrain), 8u);
+  EXPECT_EQ(count_kind(ablation, JobKind::kRealTable), 5u);  // A-D, and one per grid
+  EXPECT_TRUE(fs::exists(ablation_options.runs / "configs" / "grid-9-6.json"));
   EXPECT_EQ(ablation.profile_facts["training"]["l12_steps_per_variant"], 40);
   EXPECT_TRUE(fs::exists(ablation_options.runs / "configs" / "ablation-B.json"));
 }

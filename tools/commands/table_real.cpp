@@ -230,6 +230,7 @@ int run_table_real(const TableRealArgs& args) {
   for (Block& block : blocks) {
     nlohmann::json jb = {{"range_m", block.config.offset_range_m},
                          {"range_deg", block.config.offset_range_deg},
+                         {"offset_steps", block.config.offset_steps},
                          {"places", nlohmann::json::array()}};
     for (std::size_t p = 0; p < places.size(); ++p) {
       const RealScanSet& set = places[p];

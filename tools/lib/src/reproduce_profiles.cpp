@@ -214,6 +214,36 @@ void plan_ablation(PlanBuilder& b, int l12_steps, int l3_steps) {
              {"DKF", true},
              {"steps", l12_steps},
              {"l3_steps", l3_steps}}));
+  // The configuration ablation: the paper's grids (3^3 at +-2 m / deg; 7^3 and 9^3 at +-6), each
+  // a model of its own (the patch network's layers are as wide as the grid has candidates),
+  // trained like C; C itself is the quick 5^3 at +-4. The image size stays quick's 256 px at
+  // 0.5 m/px (the paper also varied it).
+  json grids = json::array();
+  for (const auto& [steps, range] : std::vector<std::pair<int, double>>{{3, 2}, {7, 6}, {9, 6}}) {
+    core::ModelConfig config = core::load_config("quick");
+    config.offset_steps = steps;
+    config.offset_range_m = range;
+    config.offset_range_deg = range;
+    const std::string name =
+        "grid-" + std::to_string(steps) + "-" + std::to_string(static_cast<int>(range));
+    const std::string config_file = "configs/" + name + ".json";
+    plan.files_to_write.push_back(config_file);
+    metrics::write_text_atomically(plan.options.runs / config_file,
+                                   core::to_json(config).dump(2) + "\n");
+    const std::string model = train(
+        name, 2,
+        {"--stage", "l12", "--preset", config_file, "--init", identity, "--steps",
+         std::to_string(l12_steps), "--validate-every", "250"},
+        {"train-identity"}, {{"grid_steps", steps}, {"grid_range_m", range}, {"steps", l12_steps}});
+    plan_real_table(
+        b, name, 3, {model}, {"train-" + name},
+        {{"table", "configuration_ablation"}, {"grid_steps", steps}, {"grid_range_m", range}});
+    grids.push_back({{"steps", steps}, {"range_m", range}});
+  }
+  plan_real_table(b, "grid-5-4", 3, {weights[2]}, {"train-ablation-C"},
+                  {{"table", "configuration_ablation"}, {"grid_steps", 5}, {"grid_range_m", 4}});
+  grids.push_back({{"steps", 5}, {"range_m", 4}, {"model", "variant C"}});
+  plan.profile_facts["configuration_ablation"] = grids;
   plan_real_table(b, "ablation", 4, weights,
                   {"train-ablation-A", "train-ablation-B", "train-ablation-C", "train-ablation-D"},
                   {{"table", "architecture_ablation"}});

@@ -217,8 +217,19 @@ void write_ablation(const fs::path& runs, const fs::path& out, const std::vector
     }
     variants.push_back(v);
   }
-  if (variants.empty() || inputs.empty()) return;
-  write_table(out, architecture_ablation_table(variants, real, paper), inputs, summary);
+  if (!variants.empty() && !inputs.empty())
+    write_table(out, architecture_ablation_table(variants, real, paper), inputs, summary);
+
+  std::vector<json> grid_reports;
+  std::vector<fs::path> grid_inputs;
+  for (const JobStatus& s : jobs)
+    if (s.finished && s.job.at("kind") == "real" &&
+        s.job["meta"].value("table", "") == "configuration_ablation") {
+      grid_inputs.push_back(runs / s.job.at("report").get<std::string>());
+      grid_reports.push_back(read_json_file(grid_inputs.back(), true));
+    }
+  if (!grid_reports.empty())
+    write_table(out, configuration_ablation_table(grid_reports, paper), grid_inputs, summary);
 }
 
 }  // namespace
@@ -246,19 +257,13 @@ ReproduceTablesSummary reproduce_tables(const fs::path& runs, const fs::path& ou
   write_tracking_tables(runs, out, jobs, paper, summary, plots);
   write_offsets(runs, out, jobs, paper, summary, plots);
   write_ablation(runs, out, jobs, paper, summary);
-  metrics::write_text_atomically(
-      out / "missing_runs.json",
-      json{{"profile", plan.value("profile", "")},
-           {"planned", summary.planned},
-           {"finished", summary.finished},
-           {"missing", missing},
-           {"not_planned",
-            {{"configuration_ablation",
-              "no profile yet: the grids 3^3 (+-2 m), 7^3 and 9^3 (+-6 m) need the measurement "
-              "evaluated at a grid other than the model's; the paper gives this ablation only "
-              "as a figure"}}}}
-              .dump(2) +
-          "\n");
+  metrics::write_text_atomically(out / "missing_runs.json",
+                                 json{{"profile", plan.value("profile", "")},
+                                      {"planned", summary.planned},
+                                      {"finished", summary.finished},
+                                      {"missing", missing}}
+                                         .dump(2) +
+                                     "\n");
   return summary;
 }
 

@@ -58,6 +58,12 @@ PaperTable architecture_ablation_table(const std::vector<nlohmann::json>& varian
                                        const nlohmann::json& real_report,
                                        const nlohmann::json& paper_values);
 
+// The configuration ablation: one `rall table real` report per grid (a model trained for it),
+// real and simulated error per grid beside MAD at the same grid; the paper's values exist only
+// as a figure, which the table says.
+PaperTable configuration_ablation_table(const std::vector<nlohmann::json>& grid_reports,
+                                        const nlohmann::json& paper_values);
+
 // The real-radar measurement figures (RobotCar sample, MulRan frame; real and simulated at the
 // same poses) of the models behind the tracking columns: a section for the global table.
 // column_weights: column -> weights path as the real report names it.
