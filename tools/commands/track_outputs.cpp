@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "rall/datasets/pose_file.hpp"
@@ -12,6 +11,7 @@
 #include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/line_plot.hpp"
 #include "rall/tools/map_overlay.hpp"
+#include "rall/tools/picture_file.hpp"
 #include "rall/tools/provenance.hpp"
 
 namespace rall::tools {
@@ -116,9 +116,7 @@ void write_pictures(const fs::path& out, const SequenceInputs& inputs, const Tra
       {{"ground truth", record.gt, cv::Scalar(0, 170, 0)},
        {method.label, record.estimates, cv::Scalar(0, 0, 230)}},
       name + ": " + method.label + " (" + inputs.sequence().description().radar_source + " radar)");
-  const std::string tmp = (out / "track.tmp.png").string();
-  if (!cv::imwrite(tmp, picture)) throw std::runtime_error("cannot write " + tmp);
-  fs::rename(tmp, out / "track.png");
+  write_picture_png(out / "track.png", picture);
   MapTrack coloured{method.label + " (colour: translation error)", record.estimates,
                     cv::Scalar(0, 0, 230)};
   coloured.colour_values = errors.trans_m;
@@ -129,9 +127,7 @@ void write_pictures(const fs::path& out, const SequenceInputs& inputs, const Tra
                          {{"ground truth", record.gt, cv::Scalar(150, 150, 150)}, coloured},
                          name + ": " + method.label + ", error along the track (" +
                              inputs.sequence().description().radar_source + " radar)");
-  const std::string tmp_error = (out / "track_error.tmp.png").string();
-  if (!cv::imwrite(tmp_error, by_error)) throw std::runtime_error("cannot write " + tmp_error);
-  fs::rename(tmp_error, out / "track_error.png");
+  write_picture_png(out / "track_error.png", by_error);
   LineSeries trans{"translation error [m]", errors.distance_m, errors.trans_m, {200, 80, 0}};
   LineSeries rot{"heading error [deg]", errors.distance_m, errors.rot_deg, {0, 0, 220}};
   plot_lines(out / "error.png", {trans, rot},

@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+
+#include "rall/tools/picture_file.hpp"
 
 #include "rall/tools/line_plot.hpp"
 
@@ -95,10 +96,7 @@ void plot_boxes(const std::filesystem::path& png, const std::vector<BoxGroup>& g
               cv::LINE_AA);
   cv::putText(img, o.y_label + (o.log_y ? " (log)" : ""), {left + 6, top + 34},
               cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
-  if (png.has_parent_path()) std::filesystem::create_directories(png.parent_path());
-  const std::string tmp = png.string() + ".tmp.png";
-  if (!cv::imwrite(tmp, img)) throw std::runtime_error("cannot write " + tmp);
-  std::filesystem::rename(tmp, png);
+  write_picture_png(png, img);
 }
 
 }  // namespace rall::tools

@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+
+#include "rall/tools/picture_file.hpp"
 
 namespace rall::tools {
 
@@ -121,10 +122,7 @@ void plot_lines(const std::filesystem::path& png, const std::vector<LineSeries>&
   cv::putText(img, o.y_label + (o.log_y ? " (log)" : ""), {8, top - 6}, cv::FONT_HERSHEY_SIMPLEX,
               0.5, ink, 1, cv::LINE_AA);
 
-  if (png.has_parent_path()) std::filesystem::create_directories(png.parent_path());
-  const std::string tmp = png.string() + ".tmp.png";
-  if (!cv::imwrite(tmp, img)) throw std::runtime_error("cannot write " + tmp);
-  std::filesystem::rename(tmp, png);
+  write_picture_png(png, img);
 }
 
 }  // namespace rall::tools

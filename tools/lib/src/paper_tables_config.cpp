@@ -7,18 +7,6 @@ namespace rall::tools {
 
 using nlohmann::json;
 
-namespace {
-
-// "x / y / θ" mean absolute errors of a statistics object of `rall table real`.
-std::string xyt(const json& stats) {
-  if (!stats.is_object()) return "–";
-  return number_text(json_lookup(stats, {"mean_abs_x_m"})) + " / " +
-         number_text(json_lookup(stats, {"mean_abs_y_m"})) + " / " +
-         number_text(json_lookup(stats, {"mean_abs_theta_deg"}));
-}
-
-}  // namespace
-
 PaperTable configuration_ablation_table(const std::vector<json>& grid_reports,
                                         const json& paper_values) {
   PaperTable t{"configuration_ablation", json::object(), {}};
@@ -73,9 +61,10 @@ PaperTable configuration_ablation_table(const std::vector<json>& grid_reports,
       s.grid.rows.push_back(
           {g.value("grid", std::string("?")), number_text(g["candidates"], "–", 0),
            number_text(g["range_m"], "–", 0) + " / " + number_text(g["range_deg"], "–", 0),
-           xyt(json_lookup(place, {"network", "real"})),
-           xyt(json_lookup(place, {"network", "simulated"})),
-           xyt(json_lookup(place, {"mad", "real"})), xyt(json_lookup(place, {"zero", "real"}))});
+           mean_abs_xyt_text(json_lookup(place, {"network", "real"})),
+           mean_abs_xyt_text(json_lookup(place, {"network", "simulated"})),
+           mean_abs_xyt_text(json_lookup(place, {"mad", "real"})),
+           mean_abs_xyt_text(json_lookup(place, {"zero", "real"}))});
     }
     d.sections.push_back(s);
   }

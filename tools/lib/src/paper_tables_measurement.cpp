@@ -36,14 +36,6 @@ json real_row(const json& real_report, const std::string& weights, const std::st
   return nullptr;
 }
 
-// "x / y / θ" of mean absolute errors in an object with "mean_abs_x_m" ... keys.
-std::string real_xyt(const json& stats) {
-  if (!stats.is_object()) return "–";
-  return number_text(stats.value("mean_abs_x_m", json())) + " / " +
-         number_text(stats.value("mean_abs_y_m", json())) + " / " +
-         number_text(stats.value("mean_abs_theta_deg", json()));
-}
-
 // The same with the paper's key names (x_mean_abs_m ...).
 std::string paper_xyt(const json& v) {
   if (!v.is_object()) return "–";
@@ -57,6 +49,13 @@ std::string group_of(const std::string& sequence) {
 }
 
 }  // namespace
+
+std::string mean_abs_xyt_text(const json& stats) {
+  if (!stats.is_object()) return "–";
+  return number_text(json_lookup(stats, {"mean_abs_x_m"})) + " / " +
+         number_text(json_lookup(stats, {"mean_abs_y_m"})) + " / " +
+         number_text(json_lookup(stats, {"mean_abs_theta_deg"}));
+}
 
 PaperTable large_offsets_table(const std::vector<json>& search_reports,
                                const std::vector<json>& real_reports, const json& paper_values) {
@@ -129,15 +128,15 @@ PaperTable large_offsets_table(const std::vector<json>& search_reports,
       }
       std::string real_text = "–";
       if (real.is_object())
-        real_text = real_xyt(real.value("real", json())) + " (±" +
+        real_text = mean_abs_xyt_text(real.value("real", json())) + " (±" +
                     number_text(real.value("range_m", json()), "?", 0) + ", " +
                     real.value("place", "") + ")";
-      s.grid.rows.push_back({net ? "RaLL(F_L1+L2,L3) (ours)" : "MAD (ours)",
-                             std::to_string(cell.value("samples", 0)),
-                             real_xyt(json{{"mean_abs_x_m", cell["x_mean_abs_m"]},
-                                           {"mean_abs_y_m", cell["y_mean_abs_m"]},
-                                           {"mean_abs_theta_deg", cell["theta_mean_abs_deg"]}}),
-                             real_text});
+      s.grid.rows.push_back(
+          {net ? "RaLL(F_L1+L2,L3) (ours)" : "MAD (ours)", std::to_string(cell.value("samples", 0)),
+           mean_abs_xyt_text(json{{"mean_abs_x_m", cell["x_mean_abs_m"]},
+                                  {"mean_abs_y_m", cell["y_mean_abs_m"]},
+                                  {"mean_abs_theta_deg", cell["theta_mean_abs_deg"]}}),
+           real_text});
     }
     d.sections.push_back(s);
   }
@@ -201,8 +200,8 @@ PaperTable architecture_ablation_table(const std::vector<json>& variants, const 
       s.grid.rows.push_back(
           {name, row["F_m"].get<bool>() ? "yes" : "no", row["F_p"].get<bool>() ? "yes" : "no",
            row["DKF"].get<bool>() ? "yes" : "no", steps.empty() ? "–" : steps,
-           cell.is_object() ? real_xyt(cell["real"]) : "–",
-           cell.is_object() ? real_xyt(cell["simulated"]) : "–", paper_xyt(paper_cell)});
+           cell.is_object() ? mean_abs_xyt_text(cell["real"]) : "–",
+           cell.is_object() ? mean_abs_xyt_text(cell["simulated"]) : "–", paper_xyt(paper_cell)});
     }
     d.sections.push_back(s);
   }
@@ -228,10 +227,10 @@ TableSection real_radar_beside_section(
                            weights.empty()  ? "MAD"
                            : rc.is_object() ? rc.value("method", weights)
                                             : weights,
-                           rc.is_object() ? real_xyt(rc["real"]) : "–",
-                           rc.is_object() ? real_xyt(rc["simulated"]) : "–",
-                           mr.is_object() ? real_xyt(mr["real"]) : "–",
-                           mr.is_object() ? real_xyt(mr["simulated"]) : "–"});
+                           rc.is_object() ? mean_abs_xyt_text(rc["real"]) : "–",
+                           rc.is_object() ? mean_abs_xyt_text(rc["simulated"]) : "–",
+                           mr.is_object() ? mean_abs_xyt_text(mr["real"]) : "–",
+                           mr.is_object() ? mean_abs_xyt_text(mr["simulated"]) : "–"});
   }
   return s;
 }

@@ -15,13 +15,6 @@ namespace rall::tools {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-namespace {
-
-struct FrameErrors {
-  std::vector<double> trans_m, rot_deg;
-};
-
-// Columns 3 and 4 of errors.csv (frame, distance_m, trans_error_m, rot_error_deg, ...).
 FrameErrors read_errors_csv(const fs::path& path) {
   std::ifstream in(path);
   if (!in) metrics::throw_input_error(path.string(), 0, "cannot read");
@@ -44,11 +37,14 @@ FrameErrors read_errors_csv(const fs::path& path) {
     if (values.size() < 4)
       metrics::throw_input_error(path.string(), number,
                                  "expected frame,distance_m,trans_error_m,rot_error_deg,...");
+    e.distance_m.push_back(values[1]);
     e.trans_m.push_back(values[2]);
     e.rot_deg.push_back(values[3]);
   }
   return e;
 }
+
+namespace {
 
 double rmse(const std::vector<double>& v) {
   double s = 0;

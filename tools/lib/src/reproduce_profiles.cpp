@@ -262,14 +262,23 @@ void plan_offsets(PlanBuilder& b, int samples_per_job) {
   const std::vector<std::pair<std::string, int>> groups = {{"oxford-sim-02", 201},
                                                            {"kaist-sim-02", 501}};
   json facts = json::array();
+  int most_jobs = 0;
   for (const auto& [sequence, samples] : groups) {
-    const std::string seq_dir = b.add_dataset(sequence, "", true);
+    b.add_dataset(sequence, "", true);
     const int jobs = (samples + samples_per_job - 1) / samples_per_job;
-    for (const char* measurement : {"net", "mad"}) {
-      for (int k = 0; k < jobs; ++k) {
+    most_jobs = std::max(most_jobs, jobs);
+    facts.push_back({{"sequence", sequence},
+                     {"samples_planned", jobs * samples_per_job},
+                     {"paper_samples_at_least", samples - 1}});
+  }
+  // Chunk by chunk across the groups, so a profile stopped early has samples of each.
+  for (int k = 0; k < most_jobs; ++k)
+    for (const auto& [sequence, samples] : groups) {
+      if (k * samples_per_job >= samples) continue;
+      for (const char* measurement : {"net", "mad"}) {
         const std::string id = sequence + "-" + measurement + "-" + std::to_string(k + 1);
-        std::vector<std::string> args = {"search", "--sequence", seq_dir, "--measurement",
-                                         measurement};
+        std::vector<std::string> args = {"search", "--sequence", "sequences/" + sequence,
+                                         "--measurement", measurement};
         if (std::string(measurement) == "net")
           args.insert(args.end(), {"--weights", b.pin_model("quick-l12-l3")});
         args.insert(args.end(),
@@ -285,10 +294,6 @@ void plan_offsets(PlanBuilder& b, int samples_per_job) {
                {{"sequence", sequence}, {"measurement", measurement}, {"chunk", k + 1}}});
       }
     }
-    facts.push_back({{"sequence", sequence},
-                     {"samples_planned", jobs * samples_per_job},
-                     {"paper_samples_at_least", samples - 1}});
-  }
   plan_real_table(b, "offsets-model", 0, {b.pin_model("quick-l12-l3")}, {},
                   {{"table", "real beside the large offsets"}});
   b.plan().profile_facts["offsets"] = {{"range_m", 18},

@@ -10,6 +10,7 @@
 #include "rall/metrics/input_error.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/box_plot.hpp"
+#include "rall/tools/line_plot.hpp"
 #include "rall/tools/paper_tables.hpp"
 #include "rall/tools/pooled_tracking.hpp"
 #include "rall/tools/provenance.hpp"
@@ -95,6 +96,34 @@ std::vector<std::pair<std::string, std::string>> column_models(const json& plan)
   return out;
 }
 
+// plots/sequences/<sequence>.png: every method's translation error along the distance
+// travelled, from the runs' errors.csv.
+void plot_errors_along(const fs::path& runs, const fs::path& out, const json& table,
+                       ReproduceTablesSummary& summary) {
+  static const int colours[][3] = {
+      {40, 40, 40}, {0, 140, 255}, {200, 80, 0}, {0, 170, 0}, {220, 0, 160}};
+  for (const auto& [sequence, row] : table.at("rows").items()) {
+    std::vector<LineSeries> series;
+    for (std::size_t c = 0; c < tracking_columns().size(); ++c) {
+      const std::string& column = tracking_columns()[c];
+      if (!row.contains(column)) continue;
+      const fs::path csv = runs / "track" / row[column].value("run", "") / "errors.csv";
+      if (!fs::exists(csv)) continue;
+      const FrameErrors e = read_errors_csv(csv);
+      LineSeries s{column, e.distance_m, e.trans_m, {}};
+      std::copy(std::begin(colours[c]), std::end(colours[c]), s.bgr);
+      series.push_back(std::move(s));
+    }
+    if (series.empty()) continue;
+    const fs::path png = out / "plots" / "sequences" / (sequence + ".png");
+    plot_lines(png, series,
+               {sequence + ": translation error along the distance travelled (" +
+                    row.begin()->value("radar_source", std::string("?")) + " radar)",
+                "distance travelled [m]", "translation error [m]", true, 1000, 450});
+    summary.tables.push_back(png.lexically_relative(out).string());
+  }
+}
+
 void write_global(const fs::path& runs, const fs::path& out, const json& plan,
                   const std::vector<JobStatus>& jobs, const json& paper,
                   ReproduceTablesSummary& summary, bool plots) {
@@ -123,6 +152,7 @@ void write_global(const fs::path& runs, const fs::path& out, const json& plan,
   }
   write_table(out, {"global_trajectory", table, doc}, inputs, summary);
   if (!plots) return;
+  plot_errors_along(runs, out, table, summary);
   std::map<std::string, BoxGroup> by_column;
   for (const auto& [sequence, row] : table.at("rows").items())
     for (const auto& [column, cell] : row.items())

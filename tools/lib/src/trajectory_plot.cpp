@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+
+#include "rall/tools/picture_file.hpp"
 
 namespace rall::tools {
 
@@ -69,10 +70,7 @@ void plot_trajectories(const std::filesystem::path& png, const std::vector<PlotS
   cv::putText(img, scale_text, {20, size_px - 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
               cv::Scalar(90, 90, 90), 1, cv::LINE_AA);
 
-  if (png.has_parent_path()) std::filesystem::create_directories(png.parent_path());
-  const std::string tmp = png.string() + ".tmp.png";
-  if (!cv::imwrite(tmp, img)) throw std::runtime_error("cannot write " + tmp);
-  std::filesystem::rename(tmp, png);
+  write_picture_png(png, img);
 }
 
 }  // namespace rall::tools

@@ -18,6 +18,10 @@ struct PaperTable {
   TableDocument doc;
 };
 
+// "x / y / θ" of the mean absolute errors in a `rall table real` statistics object
+// (mean_abs_x_m, mean_abs_y_m, mean_abs_theta_deg); "–" when it is not an object.
+std::string mean_abs_xyt_text(const nlohmann::json& stats);
+
 // One finished `rall track` run: its folder name, the table column its method maps to
 // (tracking_column) and its report.
 struct TrackRun {

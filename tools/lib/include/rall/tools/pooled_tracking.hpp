@@ -3,10 +3,18 @@
 // frames of every sequence of a group, from each run's per-frame errors (errors.csv).
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "rall/tools/table_document.hpp"
 
 namespace rall::tools {
+
+// A run's errors.csv (frame, distance_m, trans_error_m, rot_error_deg, gt pose ...), per frame.
+struct FrameErrors {
+  std::vector<double> distance_m, trans_m, rot_deg;
+};
+// Throws metrics::InputError naming the file and line of a malformed row.
+FrameErrors read_errors_csv(const std::filesystem::path& path);
 
 // {group: {column: {"trans_rmse_m", "rot_rmse_deg", "trans_median_m", "rot_median_deg",
 // "frames", "sequences": [...]}}} over the run folders of track_dir that have report.json and
