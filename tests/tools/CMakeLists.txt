@@ -49,7 +49,7 @@ add_test(NAME real_radar_regression
 set_tests_properties(real_radar_regression PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 
 # rall reproduce plan: profiles, stages, the finished-job rule, Slurm scripts.
-rall_add_test(test_reproduce test_reproduce_plan.cpp LIBS rall_tools_lib)
+rall_add_test(test_reproduce test_reproduce_plan.cpp test_paper_tables.cpp LIBS rall_tools_lib)
 
 # The smoke profile end to end through GNU parallel, its figures against their baseline.
 add_test(NAME reproduce_smoke

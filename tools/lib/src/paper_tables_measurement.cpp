@@ -69,6 +69,7 @@ PaperTable large_offsets_table(const std::vector<json>& search_reports,
     const std::string group = group_of(r.value("sequence", ""));
     const std::string measurement = r.value("measurement", "?");
     json& cell = pooled[group][measurement];
+    if (cell.is_null()) cell = json::object();
     const json& e = r.value("offset_error", json::object());
     const double n = e.value("samples", 0.0);
     for (const char* axis : kAxes)
