@@ -103,6 +103,21 @@ TEST(RallNet, ModelFilesRoundTripWithConfigAndBatchNormBuffers) {
   EXPECT_TRUE(torch::allclose(before.log_volume, after.log_volume, 1e-5, 1e-6));
 }
 
+// Ablation A (no masking network) starts from the same embedding warm start as the others:
+// the warm start's masking network is skipped, its other embedding tensors are loaded.
+TEST(RallNet, ANetWithoutTheMaskLoadsTheEmbeddingsOfOneWithIt) {
+  const ModelConfig with_mask = rall::test::tiny_model_config();
+  RallNet source(with_mask);
+  const auto path = std::filesystem::temp_directory_path() / "rall_test_masked.safetensors";
+  save_model(path, source);
+  ModelConfig without_mask = with_mask;
+  without_mask.use_mask_net = false;
+  RallNet target(without_mask);
+  ASSERT_NO_THROW(load_embedding_weights(target, path));
+  EXPECT_TRUE(torch::equal(target->embedding->radar_nn->parameters()[0],
+                           source->embedding->radar_nn->parameters()[0]));
+}
+
 // One (1, H, W) image of a batch as CV_32F.
 cv::Mat image_of(const torch::Tensor& t) {
   const torch::Tensor c = t.squeeze(0).contiguous();

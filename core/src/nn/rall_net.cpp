@@ -86,7 +86,11 @@ RallNet load_model(const std::filesystem::path& path, const std::optional<ModelC
 }
 
 void load_embedding_weights(RallNet& net, const std::filesystem::path& path) {
-  load_module_state(*net->embedding, read_safetensors(path), path.string(), "", {"patch_net."});
+  // A net without the masking network (ablation A) starts from the same warm start as the
+  // others: the warm start's masking network is left out, not an error.
+  std::vector<std::string> skipped = {"patch_net."};
+  if (!net->config.use_mask_net) skipped.insert(skipped.end(), {"radar_pre_nn.", "mask_net."});
+  load_module_state(*net->embedding, read_safetensors(path), path.string(), "", skipped);
 }
 
 }  // namespace rall::core::nn
