@@ -107,7 +107,7 @@ PaperTable timing_table(const std::vector<TrackRun>& runs, const json& paper_val
   s.heading = "Milliseconds per frame";
   s.label = "tab:timing";
   s.grid.header = {"Module"};
-  for (const auto& [c, v] : columns.items()) s.grid.header.push_back(c);
+  for (const std::string& c : columns_in_order(columns)) s.grid.header.push_back(c);
   s.grid.header.push_back("Paper: RaLL");
   const std::vector<std::pair<std::string, const char*>> paper_keys = {
       {"odometry", "our_ro_ms"}, {"inputs", ""}, {"measurement", "measurement_model_ms"},
@@ -115,8 +115,8 @@ PaperTable timing_table(const std::vector<TrackRun>& runs, const json& paper_val
   const json& paper_modules = paper.is_object() ? paper.value("modules", json()) : json();
   for (const auto& [module, paper_key] : paper_keys) {
     std::vector<std::string> row = {module};
-    for (const auto& [c, v] : columns.items())
-      row.push_back(number_text(v["modules_ms_per_frame"].value(module, json())));
+    for (const std::string& c : columns_in_order(columns))
+      row.push_back(number_text(columns[c]["modules_ms_per_frame"].value(module, json())));
     row.push_back(*paper_key && paper_modules.is_object()
                       ? number_text(paper_modules.value(paper_key, json()))
                       : "–");
@@ -124,7 +124,8 @@ PaperTable timing_table(const std::vector<TrackRun>& runs, const json& paper_val
     s.grid.rows.push_back(row);
   }
   std::vector<std::string> hz = {"Hz"}, frames = {"frames"};
-  for (const auto& [c, v] : columns.items()) {
+  for (const std::string& c : columns_in_order(columns)) {
+    const json& v = columns[c];
     hz.push_back(number_text(v["hz"]));
     frames.push_back(fixed_text(v["frames"].get<double>(), 0));
   }
@@ -157,6 +158,7 @@ PaperTable efficiency_table(const std::vector<TrackRun>& runs, const json& paper
   s.heading = "Frequency";
   s.label = "tab:efficiency";
   s.grid.header = {"Method", "Device", "Frequency (Hz)"};
+  s.grid.align = {ColumnAlign::kLeft, ColumnAlign::kLeft, ColumnAlign::kRight};
   if (paper.is_object())
     for (const auto& [name, v] : paper.items()) {
       if (name.front() == '_') continue;
@@ -166,7 +168,8 @@ PaperTable efficiency_table(const std::vector<TrackRun>& runs, const json& paper
                              number_text(v.value("freq_hz", json()))});
     }
   s.grid.rule_before_row.push_back(s.grid.rows.size());
-  for (const auto& [c, v] : ours.items()) {
+  for (const std::string& c : columns_in_order(ours)) {
+    const json& v = ours[c];
     std::string device = joined(std::set<std::string>(v["machines"].begin(), v["machines"].end()));
     device += ", " + joined(std::set<std::string>(v["threads"].begin(), v["threads"].end())) +
               " thread(s), " +

@@ -84,6 +84,15 @@ std::string paper_method_of(const std::string& column) {
 
 }  // namespace
 
+std::vector<std::string> columns_in_order(const json& by_column) {
+  std::vector<std::string> out;
+  for (const std::string& c : tracking_columns())
+    if (by_column.contains(c)) out.push_back(c);
+  for (const auto& [key, value] : by_column.items())
+    if (std::find(out.begin(), out.end(), key) == out.end()) out.push_back(key);
+  return out;
+}
+
 std::vector<TrackRun> read_track_runs(const fs::path& track_dir) {
   std::vector<TrackRun> runs;
   if (!fs::is_directory(track_dir)) return runs;
@@ -156,7 +165,8 @@ PaperTable drift_table(const std::vector<TrackRun>& all, const json& paper_value
                              number_text(v.value("drift_rot_deg_per_m", json()), "–", 4)});
     }
   s.grid.rule_before_row.push_back(s.grid.rows.size());
-  for (const auto& [column, v] : pooled.items()) {
+  for (const std::string& column : columns_in_order(pooled)) {
+    const json& v = pooled[column];
     std::vector<std::string> row = {column};
     push_drift_cells(row, v["kitti_100_800m"]);
     push_drift_cells(row, v["kitti_100m"]);

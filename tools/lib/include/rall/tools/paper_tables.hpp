@@ -22,6 +22,10 @@ struct PaperTable {
 // (mean_abs_x_m, mean_abs_y_m, mean_abs_theta_deg); "–" when it is not an object.
 std::string mean_abs_xyt_text(const nlohmann::json& stats);
 
+// The keys of an object keyed by tracking column, in the table's column order (tracking_columns),
+// then any others (JSON objects keep their keys sorted).
+std::vector<std::string> columns_in_order(const nlohmann::json& by_column);
+
 // One finished `rall track` run: its folder name, the table column its method maps to
 // (tracking_column) and its report.
 struct TrackRun {
