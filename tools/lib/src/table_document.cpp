@@ -20,9 +20,19 @@ std::string join(const std::vector<std::string>& parts, const std::string& separ
   return out;
 }
 
+// Whether a cell reads as a figure: a dash, or text starting with a digit, sign, point or '>'.
+bool is_figure(const std::string& cell) {
+  if (cell.empty() || cell == "–" || cell == "-" || cell == "NaN") return true;
+  const char c = cell.front();
+  return (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.' || c == '>';
+}
+
 ColumnAlign column_align(const TableGrid& grid, std::size_t column) {
   if (column < grid.align.size()) return grid.align[column];
-  return column == 0 ? ColumnAlign::kLeft : ColumnAlign::kRight;
+  if (column == 0) return ColumnAlign::kLeft;
+  for (const auto& row : grid.rows)
+    if (column < row.size() && !is_figure(row[column])) return ColumnAlign::kLeft;
+  return ColumnAlign::kRight;
 }
 
 // A row with as many cells as the header, so that a short row still makes a well-formed table.

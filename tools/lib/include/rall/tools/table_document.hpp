@@ -18,7 +18,8 @@ enum class ColumnAlign { kLeft, kRight };
 // Markdown `code` and **bold** become \texttt and \textbf).
 struct TableGrid {
   std::vector<std::string> header;
-  std::vector<ColumnAlign> align;  // one per header cell; empty: first left, others right
+  std::vector<ColumnAlign> align;  // one per header cell; empty: the first left, then a column
+                                   // right when every cell reads as a figure, else left
   std::vector<std::vector<std::string>> rows;
   std::vector<std::size_t> rule_before_row;  // a \midrule (Markdown: nothing) before these rows
 };
