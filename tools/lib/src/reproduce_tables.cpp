@@ -233,18 +233,27 @@ void write_ablation(const fs::path& runs, const fs::path& out, const std::vector
       inputs.push_back(runs / s.job.at("report").get<std::string>());
       real = read_json_file(inputs.back(), true);
     }
+  // A variant's training is its own run after those it starts from (D: C's l12, then l3).
+  std::map<std::string, const JobStatus*> by_id;
+  for (const JobStatus& s : jobs) by_id[s.job.at("id").get<std::string>()] = &s;
   std::vector<json> variants;
   for (const JobStatus& s : jobs) {
     if (s.job.at("kind") != "train" || !s.job["meta"].contains("F_m")) continue;
     json v = s.job["meta"];
-    const fs::path report = runs / s.job.at("report").get<std::string>();
     v["weights"] =
         fs::path(s.job.at("report").get<std::string>()).parent_path() / "model.safetensors";
     v["train_reports"] = json::array();
-    if (s.finished) {
-      v["train_reports"].push_back(read_json_file(report, true));
-      inputs.push_back(report);
-    }
+    std::vector<const JobStatus*> chain = {&s};
+    for (const auto& d : s.job.at("depends_on"))
+      if (by_id.count(d) && by_id[d]->job["meta"].contains("F_m"))
+        chain.insert(chain.begin(), by_id[d]);
+    if (s.finished)
+      for (const JobStatus* t : chain) {
+        if (!t->finished) continue;
+        const fs::path report = runs / t->job.at("report").get<std::string>();
+        v["train_reports"].push_back(read_json_file(report, true));
+        inputs.push_back(report);
+      }
     variants.push_back(v);
   }
   if (!variants.empty() && !inputs.empty())
