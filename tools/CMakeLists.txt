@@ -24,6 +24,7 @@ add_library(rall_tools_lib STATIC
   lib/src/box_plot.cpp
   lib/src/pooled_tracking.cpp
   lib/src/picture_file.cpp
+  lib/src/json_file.cpp
 )
 target_include_directories(rall_tools_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib/include)
 target_link_libraries(rall_tools_lib

@@ -65,7 +65,7 @@ TEST(PaperTables, PooledRowsUseEveryFrameOfTheGroup) {
   write_run(track, "oxford-sim-03-ro", track_report("oxford-sim-03", "ro", "none", nullptr), {4, 5},
             {1, 1});
   write_run(track, "dcc-sim-02-ro", track_report("dcc-sim-02", "ro", "none", nullptr), {10}, {2});
-  const json pooled = pooled_tracking_rows(track);
+  const json pooled = pooled_tracking_rows(read_track_runs(track), track);
   const json& robotcar = pooled["RobotCar-all"]["Our RO"];
   EXPECT_NEAR(robotcar["trans_rmse_m"].get<double>(), std::sqrt((1 + 4 + 9 + 16 + 25) / 5.0), 1e-9);
   EXPECT_DOUBLE_EQ(robotcar["trans_median_m"].get<double>(), 3.0);

@@ -65,10 +65,10 @@ const char* const kGroups[] = {"RobotCar-all", "MulRan-all", "All"};
 
 }  // namespace
 
-json pooled_tracking_rows(const fs::path& track_dir) {
+json pooled_tracking_rows(const std::vector<TrackRun>& runs, const fs::path& track_dir) {
   std::map<std::string, std::map<std::string, FrameErrors>> pooled;
   std::map<std::string, std::map<std::string, std::vector<std::string>>> sequences;
-  for (const TrackRun& run : read_track_runs(track_dir)) {
+  for (const TrackRun& run : runs) {
     const fs::path csv = track_dir / run.run / "errors.csv";
     if (!fs::exists(csv)) continue;
     const FrameErrors e = read_errors_csv(csv);
@@ -103,28 +103,18 @@ TableSection pooled_rows_section(const json& pooled, const json& paper_values) {
   s.grid.align = {ColumnAlign::kLeft,  ColumnAlign::kLeft,  ColumnAlign::kRight,
                   ColumnAlign::kRight, ColumnAlign::kRight, ColumnAlign::kRight,
                   ColumnAlign::kRight};
-  const json& rows =
-      paper_values.is_object()
-          ? paper_values.value("global_trajectory", json::object()).value("rows", json())
-          : json();
   for (const char* group : kGroups) {
     if (!pooled.contains(group)) continue;
     if (!s.grid.rows.empty()) s.grid.rule_before_row.push_back(s.grid.rows.size());
     for (const std::string& column : tracking_columns()) {
       if (!pooled[group].contains(column)) continue;
       const json& c = pooled[group][column];
-      const json& p = rows.is_object() && rows.contains(group) && rows[group].contains(column)
-                          ? rows[group][column]
-                          : json();
-      auto pair = [](const json& j, const char* t, const char* r) {
-        return j.is_object()
-                   ? number_text(j.value(t, json())) + " / " + number_text(j.value(r, json()))
-                   : std::string("–");
-      };
-      s.grid.rows.push_back(
-          {group, column, pair(c, "trans_rmse_m", "rot_rmse_deg"),
-           pair(c, "trans_median_m", "rot_median_deg"), std::to_string(c["sequences"].size()),
-           pair(p, "trans_rmse_m", "rot_rmse_deg"), pair(p, "trans_median_m", "rot_median_deg")});
+      const json& p = json_lookup(paper_values, {"global_trajectory", "rows", group, column});
+      s.grid.rows.push_back({group, column, pair_text(c, "trans_rmse_m", "rot_rmse_deg"),
+                             pair_text(c, "trans_median_m", "rot_median_deg"),
+                             std::to_string(c["sequences"].size()),
+                             pair_text(p, "trans_rmse_m", "rot_rmse_deg"),
+                             pair_text(p, "trans_median_m", "rot_median_deg")});
     }
   }
   return s;

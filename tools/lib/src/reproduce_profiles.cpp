@@ -237,16 +237,16 @@ void plan_ablation(PlanBuilder& b, int l12_steps, int l3_steps) {
         {"train-identity"}, {{"grid_steps", steps}, {"grid_range_m", range}, {"steps", l12_steps}});
     plan_real_table(
         b, name, 3, {model}, {"train-" + name},
-        {{"table", "configuration_ablation"}, {"grid_steps", steps}, {"grid_range_m", range}});
+        {{"table", kConfigurationAblation}, {"grid_steps", steps}, {"grid_range_m", range}});
     grids.push_back({{"steps", steps}, {"range_m", range}});
   }
   plan_real_table(b, "grid-5-4", 3, {weights[2]}, {"train-ablation-C"},
-                  {{"table", "configuration_ablation"}, {"grid_steps", 5}, {"grid_range_m", 4}});
+                  {{"table", kConfigurationAblation}, {"grid_steps", 5}, {"grid_range_m", 4}});
   grids.push_back({{"steps", 5}, {"range_m", 4}, {"model", "variant C"}});
   plan.profile_facts["configuration_ablation"] = grids;
   plan_real_table(b, "ablation", 4, weights,
                   {"train-ablation-A", "train-ablation-B", "train-ablation-C", "train-ablation-D"},
-                  {{"table", "architecture_ablation"}});
+                  {{"table", kArchitectureAblation}});
   plan.profile_facts["training"] = {
       {"sequence", "oxford-sim-01"},
       {"identity_steps", 300},
@@ -295,7 +295,7 @@ void plan_offsets(PlanBuilder& b, int samples_per_job) {
       }
     }
   plan_real_table(b, "offsets-model", 0, {b.pin_model("quick-l12-l3")}, {},
-                  {{"table", "real beside the large offsets"}});
+                  {{"table", kRealBesideOffsets}});
   b.plan().profile_facts["offsets"] = {{"range_m", 18},
                                        {"range_deg", 18},
                                        {"samples_per_job", samples_per_job},
@@ -359,28 +359,23 @@ ReproducePlan make_reproduce_plan(const PlanOptions& options) {
       facts["render"] = "stored";
       break;
     }
-    case ReproduceProfile::kShort: {
-      const auto sequences = test_sequences(options, {});
-      plan_tracking(b, sequences, "0:1000", false);
-      plan_real_table(b, "models", 0, {b.pin_model("quick-l12"), b.pin_model("quick-l12-l3")}, {},
-                      {{"table", "real beside the tracking models"}});
-      facts["frames"] = "0:1000";
-      facts["render"] = "stored";
-      facts["disk_mb_estimate"] = static_cast<int>(sequences.size() * 1000 * kMbPerFrame);
-      break;
-    }
+    case ReproduceProfile::kShort:
     case ReproduceProfile::kFull: {
+      const bool full = options.profile == ReproduceProfile::kFull;
       const auto sequences = test_sequences(options, {});
-      plan_tracking(b, sequences, "", false);
+      plan_tracking(b, sequences, full ? "" : "0:1000", false);
       plan_real_table(b, "models", 0, {b.pin_model("quick-l12"), b.pin_model("quick-l12-l3")}, {},
-                      {{"table", "real beside the tracking models"}});
-      facts["frames"] = "all";
-      // Every sequence is read by five methods: rendering once and storing costs disk, on
-      // demand would cost five renders of each frame.
+                      {{"table", kRealBesideTracking}});
+      facts["frames"] = full ? "all" : "0:1000";
       facts["render"] = "stored";
-      facts["render_choice"] =
-          "stored: about 0.45 MB per frame (about 30 GB for all 13 sequences) against five "
-          "renders per frame (one per method, about 0.7 s of CPU per frame) on demand";
+      if (full)
+        // Every sequence is read by five methods: rendering once and storing costs disk, on
+        // demand would cost five renders of each frame.
+        facts["render_choice"] =
+            "stored: about 0.45 MB per frame (about 30 GB for all 13 sequences) against five "
+            "renders per frame (one per method, about 0.7 s of CPU per frame) on demand";
+      else
+        facts["disk_mb_estimate"] = static_cast<int>(sequences.size() * 1000 * kMbPerFrame);
       break;
     }
     case ReproduceProfile::kAblation:

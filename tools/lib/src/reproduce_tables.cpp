@@ -2,14 +2,13 @@
 // of what is still missing.
 #include "rall/tools/reproduce_tables.hpp"
 
-#include <fstream>
-#include <iostream>
 #include <map>
 #include <set>
 
 #include "rall/metrics/input_error.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/box_plot.hpp"
+#include "rall/tools/json_file.hpp"
 #include "rall/tools/line_plot.hpp"
 #include "rall/tools/paper_tables.hpp"
 #include "rall/tools/pooled_tracking.hpp"
@@ -23,17 +22,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-json read_json_file(const fs::path& path, bool required) {
-  std::ifstream in(path);
-  if (!in) {
-    if (required) metrics::throw_input_error(path.string(), 0, "not found or unreadable");
-    return nullptr;
-  }
-  json j = json::parse(in, nullptr, false);
-  if (j.is_discarded()) metrics::throw_input_error(path.string(), 0, "not valid JSON");
-  return j;
-}
 
 // A box plot when some group has a value (a smoke run's 50 frames have no 100 m segment).
 void plot_if_any(const fs::path& png, const std::vector<BoxGroup>& groups,
@@ -66,13 +54,24 @@ std::vector<JobStatus> job_statuses(const fs::path& runs, const json& plan) {
   return out;
 }
 
+// The reports of the finished jobs of a kind, and with table: only those made for that table
+// (their meta.table).
 std::vector<fs::path> report_paths(const std::vector<JobStatus>& jobs, const fs::path& runs,
-                                   const std::string& kind) {
+                                   const std::string& kind, const std::string& table = "") {
   std::vector<fs::path> out;
   for (const JobStatus& s : jobs)
-    if (s.finished && s.job.at("kind") == kind)
+    if (s.finished && s.job.at("kind") == kind &&
+        (table.empty() || s.job["meta"].value("table", "") == table))
       out.push_back(runs / s.job.at("report").get<std::string>());
   return out;
+}
+
+// Box plot groups in the table's column order.
+std::vector<BoxGroup> groups_in_column_order(std::map<std::string, std::vector<double>> values) {
+  std::vector<BoxGroup> groups;
+  for (const std::string& c : tracking_columns())
+    if (values.count(c)) groups.push_back({c, std::move(values[c])});
+  return groups;
 }
 
 void write_table(const fs::path& out, PaperTable t, const std::vector<fs::path>& inputs,
@@ -125,12 +124,12 @@ void plot_errors_along(const fs::path& runs, const fs::path& out, const json& ta
 }
 
 void write_global(const fs::path& runs, const fs::path& out, const json& plan,
-                  const std::vector<JobStatus>& jobs, const json& paper,
-                  ReproduceTablesSummary& summary, bool plots) {
+                  const std::vector<JobStatus>& jobs, const std::vector<TrackRun>& track_runs,
+                  const json& paper, ReproduceTablesSummary& summary, bool plots) {
   const auto track_reports = report_paths(jobs, runs, "track");
   if (track_reports.empty()) return;
   json table = build_tracking_table(runs / "track");
-  table["pooled_rows"] = pooled_tracking_rows(runs / "track");
+  table["pooled_rows"] = pooled_tracking_rows(track_runs, runs / "track");
   table["odometry"] = plan.value("odometry", "icp");
   TableDocument doc = tracking_table_document(table, paper);
   doc.title = "Global trajectories: radar localization on lidar maps";
@@ -141,38 +140,31 @@ void write_global(const fs::path& runs, const fs::path& out, const json& plan,
                                                              : "the release's odometry (`file`)") +
                       ", as every run's report records (`method.odometry`).");
   std::vector<fs::path> inputs = track_reports;
-  const auto real = report_paths(jobs, runs, "real");
-  for (const fs::path& r : real) {
-    const json report = read_json_file(r, true);
-    if (report.contains("blocks") && r.parent_path().filename() == "models") {
-      doc.sections.push_back(real_radar_beside_section(report, column_models(plan)));
-      table["real_radar_beside"] = r.lexically_relative(runs).string();
-      inputs.push_back(r);
-    }
+  for (const fs::path& r : report_paths(jobs, runs, "real", kRealBesideTracking)) {
+    doc.sections.push_back(real_radar_beside_section(read_json_file(r), column_models(plan)));
+    table["real_radar_beside"] = r.lexically_relative(runs).string();
+    inputs.push_back(r);
   }
   write_table(out, {"global_trajectory", table, doc}, inputs, summary);
   if (!plots) return;
   plot_errors_along(runs, out, table, summary);
-  std::map<std::string, BoxGroup> by_column;
+  std::map<std::string, std::vector<double>> by_column;
   for (const auto& [sequence, row] : table.at("rows").items())
     for (const auto& [column, cell] : row.items())
       if (cell.value("trans_rmse_m", json()).is_number())
-        by_column[column].values.push_back(cell["trans_rmse_m"].get<double>());
-  std::vector<BoxGroup> groups;
-  for (const std::string& c : tracking_columns())
-    if (by_column.count(c)) groups.push_back({c, by_column[c].values});
-  plot_if_any(out / "plots" / "global_trajectory_rmse.png", groups,
+        by_column[column].push_back(cell["trans_rmse_m"].get<double>());
+  plot_if_any(out / "plots" / "global_trajectory_rmse.png", groups_in_column_order(by_column),
               {"ATE RMSE per sequence and method (" + table.value("radar_source", "") + " radar)",
                "translation RMSE [m]", true},
               out, summary);
 }
 
 void write_tracking_tables(const fs::path& runs, const fs::path& out,
-                           const std::vector<JobStatus>& jobs, const json& paper,
+                           const std::vector<JobStatus>& jobs,
+                           const std::vector<TrackRun>& track_runs, const json& paper,
                            ReproduceTablesSummary& summary, bool plots) {
   const auto inputs = report_paths(jobs, runs, "track");
   if (inputs.empty()) return;
-  const std::vector<TrackRun> track_runs = read_track_runs(runs / "track");
   PaperTable drift = drift_table(track_runs, paper);
   if (plots && !drift.data["per_sequence"].empty()) {
     std::map<std::string, std::vector<double>> values;
@@ -180,10 +172,7 @@ void write_tracking_tables(const fs::path& runs, const fs::path& out,
       for (const auto& [column, cell] : row.items())
         if (cell["kitti_100_800m"].is_object())
           values[column].push_back(cell["kitti_100_800m"]["trans_pct"].get<double>());
-    std::vector<BoxGroup> groups;
-    for (const std::string& c : tracking_columns())
-      if (values.count(c)) groups.push_back({c, values[c]});
-    plot_if_any(out / "plots" / "odometric_drift.png", groups,
+    plot_if_any(out / "plots" / "odometric_drift.png", groups_in_column_order(values),
                 {"KITTI drift (100-800 m) per RobotCar sequence", "translation drift [%]", true},
                 out, summary);
   }
@@ -198,10 +187,10 @@ void write_offsets(const fs::path& runs, const fs::path& out, const std::vector<
   const auto paths = report_paths(jobs, runs, "search");
   if (paths.empty()) return;
   std::vector<json> reports, real;
-  for (const fs::path& p : paths) reports.push_back(read_json_file(p, true));
+  for (const fs::path& p : paths) reports.push_back(read_json_file(p));
   std::vector<fs::path> inputs = paths;
-  for (const fs::path& p : report_paths(jobs, runs, "real")) {
-    real.push_back(read_json_file(p, true));
+  for (const fs::path& p : report_paths(jobs, runs, "real", kRealBesideOffsets)) {
+    real.push_back(read_json_file(p));
     inputs.push_back(p);
   }
   write_table(out, large_offsets_table(reports, real, paper), inputs, summary);
@@ -226,13 +215,8 @@ void write_offsets(const fs::path& runs, const fs::path& out, const std::vector<
 void write_ablation(const fs::path& runs, const fs::path& out, const std::vector<JobStatus>& jobs,
                     const json& paper, ReproduceTablesSummary& summary) {
   json real = nullptr;
-  std::vector<fs::path> inputs;
-  for (const JobStatus& s : jobs)
-    if (s.finished && s.job.at("kind") == "real" &&
-        s.job["meta"].value("table", "") == "architecture_ablation") {
-      inputs.push_back(runs / s.job.at("report").get<std::string>());
-      real = read_json_file(inputs.back(), true);
-    }
+  std::vector<fs::path> inputs = report_paths(jobs, runs, "real", kArchitectureAblation);
+  if (!inputs.empty()) real = read_json_file(inputs.back());
   // A variant's training is its own run after those it starts from (D: C's l12, then l3).
   std::map<std::string, const JobStatus*> by_id;
   for (const JobStatus& s : jobs) by_id[s.job.at("id").get<std::string>()] = &s;
@@ -251,7 +235,7 @@ void write_ablation(const fs::path& runs, const fs::path& out, const std::vector
       for (const JobStatus* t : chain) {
         if (!t->finished) continue;
         const fs::path report = runs / t->job.at("report").get<std::string>();
-        v["train_reports"].push_back(read_json_file(report, true));
+        v["train_reports"].push_back(read_json_file(report));
         inputs.push_back(report);
       }
     variants.push_back(v);
@@ -259,14 +243,10 @@ void write_ablation(const fs::path& runs, const fs::path& out, const std::vector
   if (!variants.empty() && !inputs.empty())
     write_table(out, architecture_ablation_table(variants, real, paper), inputs, summary);
 
+  const std::vector<fs::path> grid_inputs =
+      report_paths(jobs, runs, "real", kConfigurationAblation);
   std::vector<json> grid_reports;
-  std::vector<fs::path> grid_inputs;
-  for (const JobStatus& s : jobs)
-    if (s.finished && s.job.at("kind") == "real" &&
-        s.job["meta"].value("table", "") == "configuration_ablation") {
-      grid_inputs.push_back(runs / s.job.at("report").get<std::string>());
-      grid_reports.push_back(read_json_file(grid_inputs.back(), true));
-    }
+  for (const fs::path& p : grid_inputs) grid_reports.push_back(read_json_file(p));
   if (!grid_reports.empty())
     write_table(out, configuration_ablation_table(grid_reports, paper), grid_inputs, summary);
 }
@@ -275,10 +255,11 @@ void write_ablation(const fs::path& runs, const fs::path& out, const std::vector
 
 ReproduceTablesSummary reproduce_tables(const fs::path& runs, const fs::path& out,
                                         const fs::path& paper_values, bool plots) {
-  const json plan = read_json_file(runs / "plan.json", true);
+  const json plan = read_json_file(runs / "plan.json", "plan");
   if (!plan.contains("jobs"))
     metrics::throw_input_error((runs / "plan.json").string(), 0, "not a plan (no \"jobs\")");
-  const json paper = paper_values.empty() ? json(nullptr) : read_json_file(paper_values, true);
+  const json paper =
+      paper_values.empty() ? json(nullptr) : read_json_file(paper_values, "paper values");
   const std::vector<JobStatus> jobs = job_statuses(runs, plan);
   ReproduceTablesSummary summary;
   json missing = json::array();
@@ -292,8 +273,9 @@ ReproduceTablesSummary reproduce_tables(const fs::path& runs, const fs::path& ou
     missing.push_back({{"id", s.job.at("id")}, {"why", s.why}, {"command", s.job.at("command")}});
   }
   fs::create_directories(out);
-  write_global(runs, out, plan, jobs, paper, summary, plots);
-  write_tracking_tables(runs, out, jobs, paper, summary, plots);
+  const std::vector<TrackRun> track_runs = read_track_runs(runs / "track");
+  write_global(runs, out, plan, jobs, track_runs, paper, summary, plots);
+  write_tracking_tables(runs, out, jobs, track_runs, paper, summary, plots);
   write_offsets(runs, out, jobs, paper, summary, plots);
   write_ablation(runs, out, jobs, paper, summary);
   metrics::write_text_atomically(out / "missing_runs.json",

@@ -274,6 +274,20 @@ std::string simulated_radar_banner(const std::string& radar_source) {
   return "";
 }
 
+TableDocument document_with_banner(std::string title, const std::string& radar_source,
+                                   std::vector<std::string> intro) {
+  TableDocument doc;
+  doc.title = std::move(title);
+  doc.banner = simulated_radar_banner(radar_source);
+  doc.intro = std::move(intro);
+  return doc;
+}
+
+std::string combined_radar_source(const std::set<std::string>& sources) {
+  if (sources.empty()) return "none";
+  return sources.size() == 1 ? *sources.begin() : "mixed";
+}
+
 std::string fixed_text(double v, int decimals) {
   if (std::isnan(v)) return "NaN";
   char buffer[64];
@@ -284,6 +298,13 @@ std::string fixed_text(double v, int decimals) {
 std::string number_text(const json& v, const char* null_text, int decimals) {
   if (v.is_number()) return fixed_text(v.get<double>(), decimals);
   return v.is_null() ? null_text : "–";
+}
+
+std::string pair_text(const json& j, const char* trans_key, const char* rot_key,
+                      const char* null_text) {
+  if (!j.is_object()) return "–";
+  return number_text(j.value(trans_key, json()), null_text) + " / " +
+         number_text(j.value(rot_key, json()), null_text);
 }
 
 const json& json_lookup(const json& j, std::initializer_list<std::string> keys) {

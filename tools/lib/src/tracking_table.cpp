@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "rall/metrics/input_error.hpp"
+#include "rall/tools/json_file.hpp"
 #include "rall/tools/provenance.hpp"
 
 namespace rall::tools {
@@ -282,7 +283,7 @@ class TableBuilder {
     for (const std::string& column : tracking_columns()) {
       if (columns_.count(column) != 0) table["columns"].push_back(column);
     }
-    table["radar_source"] = sources_.size() == 1 ? *sources_.begin() : "mixed";
+    table["radar_source"] = combined_radar_source(sources_);
     table["inputs"] = inputs_;
     return table;
   }
@@ -325,14 +326,7 @@ json build_tracking_table(const fs::path& runs_dir) {
 namespace {
 
 json read_paper_values(const fs::path& path) {
-  if (path.empty()) return nullptr;
-  std::ifstream in(path);
-  if (!in) metrics::throw_input_error(path.string(), 0, "paper values not found or unreadable");
-  try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
-    metrics::throw_input_error(path.string(), 0, std::string("not valid JSON: ") + e.what());
-  }
+  return path.empty() ? json(nullptr) : read_json_file(path, "paper values");
 }
 
 }  // namespace

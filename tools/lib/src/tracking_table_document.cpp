@@ -31,15 +31,6 @@ const json& table_row(const json& table, const std::string& sequence) {
   return table.at("rows").at(sequence);
 }
 
-// "trans / rot" from two keys of `j`, a dash when `j` is not an object; a null is a NaN in our
-// reports and a dash in the paper's.
-std::string pair_text(const json& j, const char* trans_key, const char* rot_key,
-                      const char* null_text) {
-  if (!j.is_object()) return "–";
-  return number_text(j.value(trans_key, json()), null_text) + " / " +
-         number_text(j.value(rot_key, json()), null_text);
-}
-
 bool paper_has_method(const json& paper_values, const std::string& column) {
   const json& methods = json_lookup(paper_values, {"global_trajectory", "methods"});
   return methods.is_array() && std::find(methods.begin(), methods.end(), column) != methods.end();

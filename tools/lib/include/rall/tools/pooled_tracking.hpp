@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "rall/tools/paper_tables.hpp"
 #include "rall/tools/table_document.hpp"
 
 namespace rall::tools {
@@ -17,10 +18,11 @@ struct FrameErrors {
 FrameErrors read_errors_csv(const std::filesystem::path& path);
 
 // {group: {column: {"trans_rmse_m", "rot_rmse_deg", "trans_median_m", "rot_median_deg",
-// "frames", "sequences": [...]}}} over the run folders of track_dir that have report.json and
-// errors.csv; groups without runs are absent. Throws metrics::InputError naming a malformed
+// "frames", "sequences": [...]}}} over the runs (read_track_runs of track_dir) whose folder has
+// an errors.csv; groups without runs are absent. Throws metrics::InputError naming a malformed
 // errors.csv and its line.
-nlohmann::json pooled_tracking_rows(const std::filesystem::path& track_dir);
+nlohmann::json pooled_tracking_rows(const std::vector<TrackRun>& runs,
+                                    const std::filesystem::path& track_dir);
 
 // The pooled rows beside the paper's (global_trajectory.rows["RobotCar-all"] ...).
 TableSection pooled_rows_section(const nlohmann::json& pooled, const nlohmann::json& paper_values);

@@ -17,6 +17,12 @@ std::string reproduce_profile_names();  // "smoke|short|full|ablation|offsets"
 enum class JobKind { kDataset, kTrain, kTrack, kSearch, kRealTable };
 std::string job_kind_name(JobKind kind);  // "dataset", "train", "track", "search", "real"
 
+// The tables a `rall table real` job is for (its meta.table), so the merge finds each report.
+inline constexpr char kRealBesideTracking[] = "real beside the tracking models";
+inline constexpr char kRealBesideOffsets[] = "real beside the large offsets";
+inline constexpr char kArchitectureAblation[] = "architecture_ablation";
+inline constexpr char kConfigurationAblation[] = "configuration_ablation";
+
 struct PlanOptions {
   ReproduceProfile profile = ReproduceProfile::kSmoke;
   std::filesystem::path data;    // the shared data folder: rall-official/, robotcar-sample/ ...

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -56,10 +57,21 @@ void write_table_files(const std::filesystem::path& dir, const std::string& stem
 // for "real" or "none"); the same words in every table.
 std::string simulated_radar_banner(const std::string& radar_source);
 
+// A document with its title, the simulated-radar banner for radar_source and its intro.
+TableDocument document_with_banner(std::string title, const std::string& radar_source,
+                                   std::vector<std::string> intro);
+
+// The radar_source of a table from its inputs' sources: "none" without any, the one source when
+// they agree, else "mixed".
+std::string combined_radar_source(const std::set<std::string>& sources);
+
 // Number formatting shared by the tables: "%.{decimals}f", "NaN" for a NaN; for JSON values,
 // null_text for null and "–" for a missing or non-numeric value.
 std::string fixed_text(double v, int decimals = 2);
 std::string number_text(const nlohmann::json& v, const char* null_text = "–", int decimals = 2);
+// "trans / rot" from two keys of an object (number_text of each), "–" when it is not an object.
+std::string pair_text(const nlohmann::json& j, const char* trans_key, const char* rot_key,
+                      const char* null_text = "–");
 
 // j[keys[0]][keys[1]]..., or a null where a key is missing or a level is not an object.
 const nlohmann::json& json_lookup(const nlohmann::json& j, std::initializer_list<std::string> keys);
