@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "rall/datasets/mulran_radar.hpp"
+#include "rall/datasets/png_file.hpp"
 #include "rall/datasets/polar_to_cartesian.hpp"
 #include "rall/datasets/radar_file.hpp"
 
@@ -65,6 +66,26 @@ BENCHMARK_CAPTURE(BM_ReadRadarFrame, robotcar, RadarFormat::kRobotCar)
 BENCHMARK_CAPTURE(BM_ReadRadarFrame, mulran, RadarFormat::kMulRanRay)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ReadRadarFrame, mulran_polar, RadarFormat::kMulRanPolar)
+    ->Unit(benchmark::kMillisecond);
+
+// The PNG decode alone, OpenCV's (libpng + zlib) as the reference beside the default path.
+void BM_DecodePng(benchmark::State& state, RadarFormat format, PngDecoder decoder) {
+  const std::filesystem::path path =
+      format == RadarFormat::kRobotCar ? robotcar_scan() : mulran_polar();
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError(("reference data not found: " + path.string()).c_str());
+    return;
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(read_png(path, decoder));
+}
+BENCHMARK_CAPTURE(BM_DecodePng, robotcar_reference, RadarFormat::kRobotCar, PngDecoder::kOpenCv)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DecodePng, robotcar, RadarFormat::kRobotCar, PngDecoder::kLibdeflate)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DecodePng, mulran_polar_reference, RadarFormat::kMulRanPolar,
+                  PngDecoder::kOpenCv)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DecodePng, mulran_polar, RadarFormat::kMulRanPolar, PngDecoder::kLibdeflate)
     ->Unit(benchmark::kMillisecond);
 
 // The conversion alone: with the cached lookup (a stream of frames), with frames whose encoder

@@ -3,6 +3,7 @@ add_library(rall_datasets STATIC
   src/release_catalog.cpp
   src/radar_scan.cpp
   src/png_file.cpp
+  src/png_decode.cpp
   src/robotcar_radar.cpp
   src/robotcar_odometry.cpp
   src/mulran_radar.cpp
@@ -34,4 +35,9 @@ add_library(rall_datasets STATIC
   src/scan_augmentation.cpp
 )
 target_include_directories(rall_datasets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rall_datasets PUBLIC rall_core rall_metrics PRIVATE rall_warnings)
+# libdeflate inflates PNG image data about twice as fast as zlib (the radar reader's cost).
+find_library(LIBDEFLATE_LIBRARY deflate REQUIRED)
+find_path(LIBDEFLATE_INCLUDE_DIR libdeflate.h REQUIRED)
+target_include_directories(rall_datasets PRIVATE ${LIBDEFLATE_INCLUDE_DIR})
+target_link_libraries(rall_datasets PUBLIC rall_core rall_metrics PRIVATE rall_warnings
+                      ${LIBDEFLATE_LIBRARY})

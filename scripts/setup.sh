@@ -8,6 +8,7 @@ PACKAGES=(
   libtorch-dev libopenblas0-pthread
   libopencv-dev libeigen3-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev libcli11-dev libssl-dev
+  libdeflate-dev
   parallel
 )
 

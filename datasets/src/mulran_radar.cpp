@@ -3,7 +3,6 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
-#include <iterator>
 #include <stdexcept>
 #include <string>
 
@@ -41,6 +40,24 @@ class FieldReader {
     while (at_ < end_ && *at_ == ' ') ++at_;
     if (at_ < end_ && *at_ == ',') ++at_;
     ++count_;
+    return true;
+  }
+  // An intensity: one to three decimal digits, 0..255 (several times cheaper than from_chars
+  // over the 1.3 million fields of a sweep). Anything else returns false for the slow message.
+  bool next_intensity(uint8_t& value) {
+    while (at_ < end_ && *at_ == ' ') ++at_;
+    unsigned v = 0;
+    const char* start = at_;
+    while (at_ < end_ && at_ - start < 4 && static_cast<unsigned>(*at_ - '0') < 10)
+      v = v * 10 + static_cast<unsigned>(*at_++ - '0');
+    if (at_ == start || at_ - start > 3 || v > 255) {
+      at_ = start;
+      return false;
+    }
+    while (at_ < end_ && *at_ == ' ') ++at_;
+    if (at_ < end_ && *at_ == ',') ++at_;
+    ++count_;
+    value = static_cast<uint8_t>(v);
     return true;
   }
   bool at_end() const { return at_ == end_; }
@@ -103,7 +120,10 @@ void write_mulran_polar_png(const std::filesystem::path& png, const PolarScan& s
 PolarScan read_mulran_ray_csv(const std::filesystem::path& csv, const RadarSensor& sensor) {
   std::ifstream in(csv, std::ios::binary);
   if (!in) fail(csv, 0, "cannot open (expected a MulRan radar ray CSV)");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.seekg(0, std::ios::end);
+  std::string text(static_cast<std::size_t>(in.tellg()), '\0');
+  in.seekg(0);
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
 
   PolarScan scan;
   scan.range_res_m = sensor.range_res_m;
@@ -139,6 +159,7 @@ PolarScan read_mulran_ray_csv(const std::filesystem::path& csv, const RadarSenso
     }
     uint8_t* out = scan.intensities.ptr<uint8_t>(row);
     for (int j = 0; j < sensor.bins; ++j) {
+      if (fields.next_intensity(out[j])) continue;
       int value = 0;
       if (!fields.next(value)) fail(csv, number, bad_line_message(begin, end, sensor.bins, fields));
       if (value < 0 || value > 255) {

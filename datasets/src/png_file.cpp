@@ -4,13 +4,13 @@
 #include <array>
 #include <cstdint>
 #include <fstream>
-#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "png_decode.hpp"
 #include "rall/metrics/input_error.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 
@@ -33,7 +33,10 @@ std::vector<uint8_t> read_bytes(const std::filesystem::path& path, std::size_t m
   if (!in) fail(path, "cannot open the file (expected a PNG image)");
   std::vector<uint8_t> bytes;
   if (max_bytes == 0) {
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    in.seekg(0, std::ios::end);
+    bytes.resize(static_cast<std::size_t>(in.tellg()));
+    in.seekg(0);
+    in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   } else {
     bytes.resize(max_bytes);
     in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(max_bytes));
@@ -92,10 +95,12 @@ PngHeader read_png_header(const std::filesystem::path& path) {
   return parse_ihdr(bytes);
 }
 
-cv::Mat read_png(const std::filesystem::path& path) {
+cv::Mat read_png(const std::filesystem::path& path, PngDecoder decoder) {
   const std::vector<uint8_t> bytes = read_bytes(path, 0);
   check_signature_and_ihdr(path, bytes);
   check_chunks(path, bytes);
+  if (decoder == PngDecoder::kLibdeflate)
+    if (cv::Mat image = detail::decode_gray8_png(path, bytes); !image.empty()) return image;
   const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1,
                        const_cast<uint8_t*>(bytes.data()));
   cv::Mat image = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);

@@ -20,9 +20,14 @@ struct PngHeader {
 // The IHDR fields, read without decoding the image. Throws metrics::InputError naming the file.
 PngHeader read_png_header(const std::filesystem::path& path);
 
+// kLibdeflate inflates 8-bit grayscale images with libdeflate and unfilters them here (about a
+// third of OpenCV's time on a radar scan, BM_DecodePng); other PNG kinds go through OpenCV.
+// kOpenCv is the reference: cv::imdecode for every image.
+enum class PngDecoder { kLibdeflate, kOpenCv };
+
 // The decoded image as stored (cv::IMREAD_UNCHANGED). Throws metrics::InputError naming the
 // file when it is missing, not a PNG, truncated or undecodable.
-cv::Mat read_png(const std::filesystem::path& path);
+cv::Mat read_png(const std::filesystem::path& path, PngDecoder decoder = PngDecoder::kLibdeflate);
 
 // Encodes `image` as PNG and writes it to <path>.tmp, then renames it over `path`.
 void write_png_atomically(const std::filesystem::path& path, const cv::Mat& image);
