@@ -163,16 +163,26 @@ class Quantiser {
       while (n > 1.0 && quantised_level(n - 1.0) >= level) n -= 1.0;
       starts_.push_back(n);
     }
+    // Most bins hold few counts (noise and clutter): their levels come from a table filled by
+    // the same search, so the bytes are unchanged and the search runs only for strong returns.
+    small_.resize(kTableCounts);
+    for (std::size_t n = 1; n < kTableCounts; ++n) small_[n] = search(static_cast<double>(n));
   }
   uint8_t operator()(double counts) const {
     const double n = std::floor(counts);
     if (n < 1.0) return 0;
-    return static_cast<uint8_t>(std::upper_bound(starts_.begin(), starts_.end(), n) -
-                                starts_.begin());
+    if (n < static_cast<double>(kTableCounts)) return small_[static_cast<std::size_t>(n)];
+    return search(n);
   }
 
  private:
+  static constexpr std::size_t kTableCounts = 1 << 16;
+  uint8_t search(double n) const {
+    return static_cast<uint8_t>(std::upper_bound(starts_.begin(), starts_.end(), n) -
+                                starts_.begin());
+  }
   std::vector<double> starts_;  // starts_[L - 1]: the fewest counts quantised to level L
+  std::vector<uint8_t> small_;  // small_[n]: the level of n counts, n < kTableCounts
 };
 
 }  // namespace
