@@ -1,6 +1,7 @@
 # rall_core: the geometry and map conventions every other part shares.
 add_library(rall_core STATIC
   src/allocator_tuning.cpp
+  src/progress.cpp
   src/pose2.cpp
   src/map_info.cpp
   src/map_json.cpp

@@ -27,11 +27,21 @@ add_library(rall_tools_lib STATIC
   lib/src/json_file.cpp
 )
 target_include_directories(rall_tools_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib/include)
+
+# The commit is fixed when the binary is built (provenance and --version do not run git).
+set(RALL_BUILD_COMMIT_CPP ${CMAKE_BINARY_DIR}/generated/build_commit.cpp)
+add_custom_target(rall_build_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${RALL_BUILD_COMMIT_CPP}
+          -P ${CMAKE_SOURCE_DIR}/cmake/write_build_commit.cmake
+  BYPRODUCTS ${RALL_BUILD_COMMIT_CPP}
+  COMMENT "Recording the source commit")
+add_library(rall_build_info STATIC ${RALL_BUILD_COMMIT_CPP})
+add_dependencies(rall_build_info rall_build_commit)
+target_link_libraries(rall_tools_lib PRIVATE rall_build_info)
 target_link_libraries(rall_tools_lib
   PUBLIC rall_metrics rall_datasets rall_core nlohmann_json::nlohmann_json
   PRIVATE ${OpenCV_LIBS} OpenSSL::Crypto rall_warnings)
-target_compile_definitions(rall_tools_lib PRIVATE RALL_VERSION="${PROJECT_VERSION}"
-                                                  RALL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(rall_tools_lib PRIVATE RALL_VERSION="${PROJECT_VERSION}")
 
 add_executable(rall
   main.cpp

@@ -107,6 +107,7 @@ std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app) {
   simulate->add_option("--name", sa->name, "Sequence name (default: the folder's)");
   simulate->add_option("--threads", sa->threads, "Render threads")->capture_default_str();
   simulate->add_flag("--describe-only", sa->describe_only, kDescribeOnlyHelp);
+  simulate->add_flag("--quiet", sa->quiet, kQuietHelp);
   simulate->add_option("--out", sa->out, "Output sequence folder")->required();
   out.push_back({simulate, [sa] { return run_simulate(*sa); }});
 
@@ -124,6 +125,7 @@ std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app) {
   dbuild->add_option("--params", db->params, "Simulator parameters JSON")->check(CLI::ExistingFile);
   dbuild->add_option("--threads", db->threads, "Render threads")->capture_default_str();
   dbuild->add_flag("--describe-only", db->describe_only, kDescribeOnlyHelp);
+  dbuild->add_flag("--quiet", db->quiet, kQuietHelp);
   out.push_back({dbuild, [db] { return run_dataset_build(*db); }});
 
   auto dn = std::make_shared<DatasetInitArgs>();
@@ -154,6 +156,7 @@ std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app) {
   odom->add_option("--cov", oa->cov, "Per-step covariances (9 numbers per line)");
   odom->add_option("--report", oa->report, "JSON report of the integrated odometry against GT");
   odom->add_option("--params", oa->params, "Odometry parameters JSON")->check(CLI::ExistingFile);
+  odom->add_flag("--quiet", oa->quiet, kQuietHelp);
   out.push_back({odom, [oa] { return run_odometry(*oa); }});
 
   auto di = std::make_shared<DatasetInfoArgs>();

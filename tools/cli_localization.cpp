@@ -75,6 +75,7 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
       ->check(CLI::IsMember({"mismatch", "random"}))
       ->capture_default_str();
   train->add_flag("--resume", ta->resume, "Continue from OUT's checkpoint");
+  train->add_flag("--quiet", ta->quiet, kQuietHelp);
   out.push_back({train, [ta] { return run_train(*ta); }});
 
   auto tr = std::make_shared<TrackArgs>();
@@ -114,7 +115,7 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
       ->capture_default_str();
   track->add_option("--odom-sigma-deg", tr->odom_sigma_deg, "Sigma_m per step, heading [deg]")
       ->capture_default_str();
-  track->add_flag("--quiet", tr->quiet, "Progress as a log line per 100 frames, not a live line");
+  track->add_flag("--quiet", tr->quiet, kQuietHelp);
   track->add_flag("--no-recovery", tr->no_recovery,
                   "Kalman filter: never re-localize with the large-offset search");
   track
@@ -145,6 +146,7 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
   search->add_option("--range-deg", sa->range_deg, "Offsets within ±range [deg]")
       ->capture_default_str();
   search->add_option("--seed", sa->seed, "Seed of the samples")->capture_default_str();
+  search->add_flag("--quiet", sa->quiet, kQuietHelp);
   search->add_option("--threads", sa->threads, "Torch threads")->capture_default_str();
   search
       ->add_option(

@@ -6,6 +6,10 @@
 
 namespace rall::tools {
 
+// Every long command's --quiet (core/progress.hpp).
+inline constexpr const char* kQuietHelp =
+    "No progress output (otherwise a live line on a terminal, log lines when redirected)";
+
 struct RegisteredCommand {
   CLI::App* command;
   std::function<int()> run;

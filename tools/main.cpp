@@ -10,6 +10,8 @@
 #include "rall/tools/provenance.hpp"
 #include "rall/tools/tracking_table.hpp"
 
+#include <nlohmann/json.hpp>
+
 int main(int argc, char** argv) {
   using namespace rall::tools;
   namespace fs = std::filesystem;
@@ -17,6 +19,7 @@ int main(int argc, char** argv) {
   set_command_line(argc, argv);
   CLI::App app{"rall: radar localization on lidar maps, evaluation and benchmark harness"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", version_line(), "Print the version and the commit, then exit");
 
   EvaluateArgs ev;
   auto* evaluate = app.add_subcommand("evaluate", "Evaluate an estimated trajectory against GT");
@@ -140,6 +143,7 @@ int main(int argc, char** argv) {
           "has it natively; see results/bench/README.md)")
       ->check(CLI::IsMember({"fp32", "bf16", "auto"}))
       ->capture_default_str();
+  demo_cmd->add_flag("--quiet", demo.quiet, kQuietHelp);
   demo_cmd->add_option("--weights", demo.weights,
                        "Model for the localization (default: the committed quick model)");
 
@@ -174,7 +178,12 @@ int main(int argc, char** argv) {
   for (auto& c : register_localization_commands(app)) registered_commands.push_back(c);
   for (auto& c : register_reproduce_commands(app)) registered_commands.push_back(c);
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version exit 0; every parse or validation error is bad input (exit 2).
+    return app.exit(e) == 0 ? 0 : 2;
+  }
   try {
     for (const auto& registered : registered_commands)
       if (*registered.command) return registered.run();
@@ -192,6 +201,12 @@ int main(int argc, char** argv) {
     if (*radar_to_cart) return run_radar_to_cart(rc);
   } catch (const rall::metrics::InputError& e) {
     std::cerr << "rall: bad input: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "rall: bad input: " << e.what() << "\n";
+    return 2;
+  } catch (const nlohmann::json::parse_error& e) {
+    std::cerr << "rall: bad input: a JSON file does not parse: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "rall: error: " << e.what() << "\n";

@@ -11,11 +11,11 @@ namespace rall::core {
 NpyArray read_npy(const std::filesystem::path& path) {
   const std::string file = path.string();
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(file + ": cannot open .npy file");
+  if (!in) throw std::invalid_argument(file + ": cannot open .npy file");
   char magic[8];
   in.read(magic, 8);
   if (!in || std::memcmp(magic, "\x93NUMPY", 6) != 0) {
-    throw std::runtime_error(file + ": not a .npy file (bad magic)");
+    throw std::invalid_argument(file + ": not a .npy file (bad magic)");
   }
   const int major = static_cast<unsigned char>(magic[6]);
   uint32_t header_len = 0;
@@ -25,17 +25,17 @@ NpyArray read_npy(const std::filesystem::path& path) {
                (static_cast<uint32_t>(len_bytes[3]) << 24);
   std::string header(header_len, '\0');
   in.read(header.data(), header_len);
-  if (!in) throw std::runtime_error(file + ": truncated .npy header");
+  if (!in) throw std::invalid_argument(file + ": truncated .npy header");
 
   std::smatch m;
   if (!std::regex_search(header, m, std::regex("'descr':\\s*'([^']*)'")) || m[1] != "<f4") {
-    throw std::runtime_error(file + ": expected dtype '<f4' (float32), header: " + header);
+    throw std::invalid_argument(file + ": expected dtype '<f4' (float32), header: " + header);
   }
   if (std::regex_search(header, std::regex("'fortran_order':\\s*True"))) {
-    throw std::runtime_error(file + ": Fortran-ordered arrays are not supported");
+    throw std::invalid_argument(file + ": Fortran-ordered arrays are not supported");
   }
   if (!std::regex_search(header, m, std::regex("'shape':\\s*\\(([^)]*)\\)"))) {
-    throw std::runtime_error(file + ": no shape in the .npy header");
+    throw std::invalid_argument(file + ": no shape in the .npy header");
   }
   NpyArray array;
   const std::string dims = m[1];
@@ -47,8 +47,8 @@ NpyArray read_npy(const std::filesystem::path& path) {
   array.data.resize(static_cast<std::size_t>(count));
   in.read(reinterpret_cast<char*>(array.data.data()), count * 4);
   if (in.gcount() != count * 4) {
-    throw std::runtime_error(file + ": holds fewer than the " + std::to_string(count) +
-                             " floats its shape needs");
+    throw std::invalid_argument(file + ": holds fewer than the " + std::to_string(count) +
+                                " floats its shape needs");
   }
   return array;
 }

@@ -15,7 +15,7 @@ std::size_t element_size(TensorDType dtype) {
 TensorDType parse_dtype(const std::string& name, const std::string& where) {
   if (name == "F32") return TensorDType::kF32;
   if (name == "I64") return TensorDType::kI64;
-  throw std::runtime_error(where + ": unsupported dtype " + name + " (expected F32 or I64)");
+  throw std::invalid_argument(where + ": unsupported dtype " + name + " (expected F32 or I64)");
 }
 
 const char* dtype_name(TensorDType dtype) {
@@ -45,24 +45,24 @@ std::string shape_string(const std::vector<int64_t>& shape) {
 SafetensorsFile read_safetensors(const std::filesystem::path& path) {
   const std::string file = path.string();
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(file + ": cannot open weights file");
+  if (!in) throw std::invalid_argument(file + ": cannot open weights file");
   std::vector<unsigned char> data((std::istreambuf_iterator<char>(in)),
                                   std::istreambuf_iterator<char>());
-  if (data.size() < 8) throw std::runtime_error(file + ": truncated (no safetensors header)");
+  if (data.size() < 8) throw std::invalid_argument(file + ": truncated (no safetensors header)");
   const uint64_t header_len = read_le64(data.data());
   if (header_len > data.size() - 8) {
-    throw std::runtime_error(file + ": header length " + std::to_string(header_len) +
-                             " exceeds the file size " + std::to_string(data.size()) +
-                             " (truncated or not a safetensors file)");
+    throw std::invalid_argument(file + ": header length " + std::to_string(header_len) +
+                                " exceeds the file size " + std::to_string(data.size()) +
+                                " (truncated or not a safetensors file)");
   }
   nlohmann::json header;
   try {
     header = nlohmann::json::parse(data.begin() + 8,
                                    data.begin() + 8 + static_cast<std::ptrdiff_t>(header_len));
   } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(file + ": header is not valid JSON: " + e.what());
+    throw std::invalid_argument(file + ": header is not valid JSON: " + e.what());
   }
-  if (!header.is_object()) throw std::runtime_error(file + ": header is not a JSON object");
+  if (!header.is_object()) throw std::invalid_argument(file + ": header is not a JSON object");
   const std::size_t base = 8 + header_len;
   const std::size_t payload = data.size() - base;
 
@@ -77,21 +77,21 @@ SafetensorsFile read_safetensors(const std::filesystem::path& path) {
     const std::string where = file + ": tensor '" + name + "'";
     if (!entry.is_object() || !entry.contains("dtype") || !entry.contains("shape") ||
         !entry.contains("data_offsets")) {
-      throw std::runtime_error(where + ": needs dtype, shape and data_offsets");
+      throw std::invalid_argument(where + ": needs dtype, shape and data_offsets");
     }
     TensorBlob blob;
     blob.dtype = parse_dtype(entry["dtype"].get<std::string>(), where);
     blob.shape = entry["shape"].get<std::vector<int64_t>>();
     const auto offsets = entry["data_offsets"].get<std::vector<uint64_t>>();
     if (offsets.size() != 2 || offsets[0] > offsets[1] || offsets[1] > payload) {
-      throw std::runtime_error(where + ": data_offsets outside the file's " +
-                               std::to_string(payload) + " data bytes (truncated file?)");
+      throw std::invalid_argument(where + ": data_offsets outside the file's " +
+                                  std::to_string(payload) + " data bytes (truncated file?)");
     }
     const uint64_t expected = static_cast<uint64_t>(blob.numel()) * element_size(blob.dtype);
     if (offsets[1] - offsets[0] != expected) {
-      throw std::runtime_error(where + ": " + std::to_string(offsets[1] - offsets[0]) +
-                               " bytes for shape " + shape_string(blob.shape) + ", expected " +
-                               std::to_string(expected));
+      throw std::invalid_argument(where + ": " + std::to_string(offsets[1] - offsets[0]) +
+                                  " bytes for shape " + shape_string(blob.shape) + ", expected " +
+                                  std::to_string(expected));
     }
     blob.bytes.assign(data.begin() + static_cast<std::ptrdiff_t>(base + offsets[0]),
                       data.begin() + static_cast<std::ptrdiff_t>(base + offsets[1]));

@@ -87,7 +87,7 @@ TEST(Npy, RoundTripAndValidation) {
   EXPECT_EQ(back.shape, a.shape);
   EXPECT_EQ(back.data, a.data);
   std::ofstream(temp("bad.npy")) << "not numpy";
-  EXPECT_THROW(read_npy(temp("bad.npy")), std::runtime_error);
+  EXPECT_THROW(read_npy(temp("bad.npy")), std::invalid_argument);
   a.data.pop_back();
   EXPECT_THROW(write_npy(path, a), std::invalid_argument);
 }

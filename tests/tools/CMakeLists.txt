@@ -10,7 +10,7 @@ add_test(NAME ro_table_regression
                  ${RALL_SHARED_DATA_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/ro_regression)
 set_tests_properties(ro_table_regression PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
-# The simulator's look against the real radar samples, with its thresholds (exit 4 when missed).
+# The simulator's look against the real radar samples, with its thresholds (exit 3 when missed).
 add_test(NAME sim_vs_real_regression
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_vs_real.sh $<TARGET_FILE:rall>
                  ${RALL_SHARED_DATA_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/sim_vs_real)
@@ -62,3 +62,9 @@ add_test(NAME paper_tables_regression
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paper_tables.sh $<TARGET_FILE:rall>
                  ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/paper_tables)
 set_tests_properties(paper_tables_regression PROPERTIES TIMEOUT 300)
+
+# --version, the exit-code classes and the progress convention of the command line.
+add_test(NAME cli_conventions
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_conventions.sh $<TARGET_FILE:rall>
+                 ${CMAKE_BINARY_DIR}/cli_conventions)
+set_tests_properties(cli_conventions PROPERTIES TIMEOUT 120)

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "rall/metrics/input_error.hpp"
 #include "rall/tools/report_check.hpp"
 
 namespace rall::tools {
@@ -14,7 +15,7 @@ nlohmann::json read_json(const std::string& path) {
   try {
     return nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(path + ": not valid JSON: " + e.what());
+    metrics::throw_input_error(path, 0, std::string("not valid JSON: ") + e.what());
   }
 }
 

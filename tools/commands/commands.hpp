@@ -42,6 +42,7 @@ struct DemoArgs {
   int frames = 400;
   int threads = 2;
   std::string precision = "auto";
+  bool quiet = false;
 };
 int run_demo(const DemoArgs& args);
 
@@ -60,6 +61,7 @@ struct SimCompareArgs {
 };
 struct OdometryArgs {
   std::string sequence, out, cov, report, params;
+  bool quiet = false;
 };
 // ICP radar odometry over a sequence folder: OUT in the release's dx dy dtheta format.
 int run_odometry(const OdometryArgs& args);
@@ -67,7 +69,7 @@ int run_odometry(const OdometryArgs& args);
 // Simulator parameters from a JSON file ("" gives the defaults); errors name the file.
 datasets::RadarSimParams load_sim_params(const std::string& path);
 
-// Exit 4 when a threshold is missed.
+// Exit 3 (a check failed) when a threshold is missed.
 int run_sim_compare(const SimCompareArgs& args);
 
 struct TableRealArgs {

@@ -7,11 +7,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 
 #include <opencv2/imgproc.hpp>
 
 #include "commands.hpp"
 #include "commands/localization.hpp"
+#include "rall/core/progress.hpp"
 #include "rall/datasets/png_file.hpp"
 #include "rall/datasets/polar_to_cartesian.hpp"
 #include "rall/datasets/pose_file.hpp"
@@ -52,6 +54,7 @@ nlohmann::json track_the_loop(const DemoArgs& args, const fs::path& out) {
   track.out = (out / "track").string();
   track.threads = args.threads;
   track.precision = args.precision;
+  track.quiet = args.quiet;
   std::cout << "rall demo: localizing along the loop with " << track.weights << "\n";
   run_track(track);
   std::ifstream in(out / "track" / "report.json");
@@ -95,10 +98,11 @@ int run_demo(const DemoArgs& args) {
   request.end = static_cast<int>(world.gt.size());
   request.seed = args.seed;
   request.threads = args.threads;
-  request.progress = [](int done, int total) {
-    if (done % 25 == 0 || done == total)
-      std::fprintf(stderr, "\rsimulating CTS350-X radar: frame %d / %d   %s", done, total,
-                   done == total ? "\n" : "");
+  auto progress = std::make_shared<core::Progress>("simulating CTS350-X radar: frame",
+                                                   core::progress_mode(args.quiet));
+  request.progress = [progress](int done, int total) {
+    progress->update(done, total);
+    if (done == total) progress->finish();
   };
   datasets::write_simulated_sequence(request, out / "sequence");
 

@@ -12,14 +12,14 @@ namespace {
 cv::Mat read_gray8(const std::string& path, const char* what) {
   const cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
   if (image.empty()) {
-    throw std::runtime_error(std::string(what) + " " + path +
-                             ": cannot read image (missing, truncated or not an image)");
+    throw std::invalid_argument(std::string(what) + " " + path +
+                                ": cannot read image (missing, truncated or not an image)");
   }
   if (image.type() != CV_8UC1) {
-    throw std::runtime_error(std::string(what) + " " + path +
-                             ": expected an 8-bit single-channel image, got " +
-                             std::to_string(image.channels()) + " channel(s) of depth code " +
-                             std::to_string(image.depth()));
+    throw std::invalid_argument(std::string(what) + " " + path +
+                                ": expected an 8-bit single-channel image, got " +
+                                std::to_string(image.channels()) + " channel(s) of depth code " +
+                                std::to_string(image.depth()));
   }
   return image;
 }

@@ -22,6 +22,7 @@ struct TrainArgs {
   long long validate_every = 500, checkpoint_every = 100;
   int validation_samples = 48;
   bool resume = false;
+  bool quiet = false;
 };
 int run_train(const TrainArgs& args);
 
@@ -48,6 +49,7 @@ struct SearchArgs {
   std::string precision = "auto";
   double range_m = 18.0, range_deg = 18.0;
   unsigned long long seed = 1;
+  bool quiet = false;
 };
 // Large-offset matching: `samples` frames with offsets drawn uniformly over ±range, each found
 // by the subspace-division search; report.json with the mean absolute error per axis.

@@ -6,6 +6,7 @@
 
 #include "commands/commands.hpp"
 #include "rall/core/odometry/radar_odometry.hpp"
+#include "rall/core/progress.hpp"
 #include "rall/datasets/pose_file.hpp"
 #include "rall/datasets/sequence.hpp"
 #include "rall/metrics/report.hpp"
@@ -34,7 +35,7 @@ int run_odometry(const OdometryArgs& args) {
   std::vector<metrics::Cov3> covariances;
   nlohmann::json status_counts = nlohmann::json::object();
   double features_ms = 0.0, icp_ms = 0.0;
-  const auto start = std::chrono::steady_clock::now();
+  core::Progress progress("odometry: frame", core::progress_mode(args.quiet));
   for (std::size_t i = 0; i < sequence.size(); ++i) {
     const datasets::PolarScan scan = sequence.scan(i);
     const core::RadarSweepView view{&scan.intensities, &scan.azimuths_rad, scan.range_res_m,
@@ -49,14 +50,9 @@ int run_odometry(const OdometryArgs& args) {
       features_ms += step.features_ms;
       icp_ms += step.icp_ms;
     }
-    if ((i + 1) % 50 == 0 || i + 1 == sequence.size()) {
-      const double s =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::fprintf(stderr, "\rodometry: frame %zu / %zu, %.1f frames/s   %s", i + 1,
-                   sequence.size(), (i + 1) / std::max(s, 1e-9),
-                   i + 1 == sequence.size() ? "\n" : "");
-    }
+    progress.update(static_cast<long long>(i + 1), static_cast<long long>(sequence.size()));
   }
+  progress.finish();
   datasets::write_odometry_steps_file(args.out, steps);
   if (!args.cov.empty()) metrics::write_covariances(args.cov, covariances);
   std::cout << "rall odometry: " << steps.size() << " steps of " << sequence.description().name

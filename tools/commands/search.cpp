@@ -8,6 +8,7 @@
 #include "commands/sequence_inputs.hpp"
 #include "commands/simulate.hpp"
 #include "rall/core/model_inputs.hpp"
+#include "rall/core/progress.hpp"
 #include "rall/core/tracking/offset_search.hpp"
 #include "rall/metrics/offset_error.hpp"
 #include "rall/metrics/report.hpp"
@@ -46,6 +47,7 @@ int run_search(const SearchArgs& args) {
   std::vector<metrics::Offset> estimated, truth;
   nlohmann::json samples = nlohmann::json::array();
   const auto start = std::chrono::steady_clock::now();
+  core::Progress progress("search: sample", core::progress_mode(args.quiet));
   for (int s = 0; s < args.samples; ++s) {
     const int frame = first + static_cast<int>(uniform(engine, 0, end - first));
     const core::Pose2 d{uniform(engine, -args.range_m, args.range_m),
@@ -62,12 +64,9 @@ int run_search(const SearchArgs& args) {
                        {"truth_offset", {d.x, d.y, d.theta * 180 / M_PI}},
                        {"found_offset", {r.offset.x, r.offset.y, r.offset.theta * 180 / M_PI}},
                        {"embedding_distance", r.embedding_distance}});
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::fprintf(stderr, "\rsearch: sample %d/%d  %.1f s/sample  ETA %.0f s   ", s + 1,
-                 args.samples, elapsed / (s + 1), elapsed / (s + 1) * (args.samples - s - 1));
+    progress.update(s + 1, args.samples);
   }
-  std::fprintf(stderr, "\n");
+  progress.finish();
   const metrics::OffsetErrorResult e = metrics::compute_offset_error(estimated, truth);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -165,7 +165,7 @@ int run_sim_compare(const SimCompareArgs& args) {
             << "; naive baseline misses: "
             << (result.report["naive_fails_some"].get<bool>() ? "yes" : "NO") << "\n"
             << "wrote " << json_path.string() << "\n";
-  return result.report["all_pass"].get<bool>() ? 0 : 4;
+  return result.report["all_pass"].get<bool>() ? 0 : 3;
 }
 
 }  // namespace rall::tools

@@ -3,9 +3,11 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 
 #include "commands/commands.hpp"
 #include "rall/core/map_info.hpp"
+#include "rall/core/progress.hpp"
 #include "rall/datasets/named_sequences.hpp"
 #include "rall/datasets/pose_file.hpp"
 #include "rall/datasets/sequence.hpp"
@@ -50,24 +52,20 @@ datasets::RadarSensor sensor_by_name(const std::string& name) {
   throw std::invalid_argument("unknown sensor '" + name + "' (expected cts350x or cir204h)");
 }
 
-// One line, rewritten in place: frames, rate and time left.
-std::function<void(int, int)> progress_line(const std::string& label) {
-  const auto start = std::chrono::steady_clock::now();
-  return [label, start](int done, int total) {
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double rate = done / std::max(s, 1e-9);
-    std::fprintf(stderr, "\r%s: frame %d / %d, %.1f frames/s, ETA %.0f s   ", label.c_str(), done,
-                 total, rate, (total - done) / std::max(rate, 1e-9));
-    if (done == total) std::fprintf(stderr, "\n");
+// Frames done, rate and time left (core/progress: a live line, log lines or nothing).
+std::function<void(int, int)> progress_of(const std::string& label, bool quiet) {
+  auto progress = std::make_shared<core::Progress>(label, core::progress_mode(quiet));
+  return [progress](int done, int total) {
+    progress->update(done, total);
+    if (done == total) progress->finish();
   };
 }
 
-int simulate(datasets::SimulationRequest request, const fs::path& out) {
+int simulate(datasets::SimulationRequest request, const fs::path& out, bool quiet) {
   std::cout << "rall simulate: " << request.name << ", " << request.sensor.name << " in the "
             << request.layout << " layout, frames " << request.first << ":" << request.end << " of "
             << request.route.size() << ", seed " << request.seed << " -> " << out.string() << "\n";
-  request.progress = progress_line("simulate");
+  request.progress = progress_of("simulate", quiet);
   const auto summary = datasets::write_simulated_sequence(request, out);
   std::cout << "rendered " << summary.rendered << " frames, kept " << summary.kept
             << " already written; " << (out / "sequence.json").string() << "\n";
@@ -93,7 +91,7 @@ int run_simulate(const SimulateArgs& args) {
   r.params = load_sim_params(args.params);
   r.threads = args.threads;
   r.render_frames = !args.describe_only;
-  return simulate(r, args.out);
+  return simulate(r, args.out, args.quiet);
 }
 
 int run_dataset_build(const DatasetBuildArgs& args) {
@@ -132,7 +130,7 @@ int run_dataset_build(const DatasetBuildArgs& args) {
   std::cout << "rall dataset build: " << named->name << " from " << named->release.name
             << (named->release.training_only ? " (training only)" : "") << ", about "
             << static_cast<int>((r.end - r.first) * mb_per_frame) << " MB of radar PNGs\n";
-  const int rc = simulate(r, args.out);
+  const int rc = simulate(r, args.out, args.quiet);
   // The proof for `rall reproduce plan` that this build finished, with what it read.
   std::vector<fs::path> inputs = {r.route_file, release / named->release.odom, info.image};
   if (!args.params.empty()) inputs.emplace_back(args.params);

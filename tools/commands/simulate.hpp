@@ -14,6 +14,7 @@ struct SimulateArgs {
   uint64_t seed = 1;
   int threads = 2;
   bool describe_only = false;
+  bool quiet = false;
 };
 int run_simulate(const SimulateArgs& args);
 
@@ -21,6 +22,7 @@ struct DatasetBuildArgs {
   std::string name, data, out, frames, params;
   int threads = 2;
   bool describe_only = false;
+  bool quiet = false;
 };
 int run_dataset_build(const DatasetBuildArgs& args);
 

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "rall/metrics/input_error.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/provenance.hpp"
 #include "rall/tools/ro_table.hpp"
@@ -33,7 +34,7 @@ nlohmann::json load_paper_values(const std::string& requested, std::vector<fs::p
     inputs.push_back(path);
     return values;
   } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(path.string() + ": not valid JSON: " + e.what());
+    metrics::throw_input_error(path.string(), 0, std::string("not valid JSON: ") + e.what());
   }
 }
 

@@ -11,6 +11,7 @@
 #include "commands/simulate.hpp"
 #include "commands/track_outputs.hpp"
 #include "rall/core/odometry/radar_odometry.hpp"
+#include "rall/core/progress.hpp"
 #include "rall/core/tracking/measurement_model.hpp"
 #include "rall/core/tracking/pose_tracker.hpp"
 
@@ -95,7 +96,9 @@ int run_track(const TrackArgs& args) {
 
   TrackRecord record;
   record.config = config;
-  const auto run_start = Clock::now();
+  core::Progress progress(
+      "track " + args.filter + "/" + (measuring ? args.measurement : "-") + ": frame",
+      core::progress_mode(args.quiet));
   for (int i = first; i < end; ++i) {
     FrameTiming timing;
     auto t0 = Clock::now();
@@ -130,23 +133,14 @@ int run_track(const TrackArgs& args) {
     record.covariances.push_back(r.covariance);
     record.gt.push_back(inputs.gt().at(i));
     record.timings.push_back(timing);
-    const int done = i - first + 1;
-    if (done % (args.quiet ? 100 : 10) == 0 || i + 1 == end) {
-      const double s = ms_since(run_start) / 1000.0;
-      const double err = std::hypot(record.estimates.back().x - record.gt.back().x,
-                                    record.estimates.back().y - record.gt.back().y);
-      const double rate = done / std::max(s, 1e-9);
-      // --quiet: a line per 100 frames for a log file instead of a live line.
-      std::fprintf(stderr,
-                   "%strack %s/%s: frame %d/%d  %.2f frames/s  error %.2f m  recoveries %zu  "
-                   "ETA %.0f s  %s",
-                   args.quiet ? "" : "\r", args.filter.c_str(),
-                   measuring ? args.measurement.c_str() : "-", done, end - first, rate, err,
-                   record.recoveries.size(), (end - i - 1) / std::max(rate, 1e-9),
-                   args.quiet ? "\n" : "");
-    }
+    const double err = std::hypot(record.estimates.back().x - record.gt.back().x,
+                                  record.estimates.back().y - record.gt.back().y);
+    char state[64];
+    std::snprintf(state, sizeof state, "error %.2f m  recoveries %zu", err,
+                  record.recoveries.size());
+    progress.update(i - first + 1, end - first, state);
   }
-  if (!args.quiet) std::fprintf(stderr, "\n");
+  progress.finish();
 
   TrackMethod method;
   method.filter = args.filter;

@@ -122,6 +122,7 @@ int run_train(const TrainArgs& args) {
   run.init_weights = args.init;
   run.init_is_embedding_only = !args.init_full_model;
   run.resume = args.resume;
+  run.quiet = args.quiet;
   std::cout << "rall train: stage " << o.stage << ", preset " << config.preset << ", "
             << data.description << " (" << data.train_frames.size() << " training, "
             << data.validation_frames.size() << " validation frames), " << o.steps

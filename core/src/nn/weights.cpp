@@ -74,7 +74,7 @@ void load_module_state(torch::nn::Module& module, const SafetensorsFile& file,
     if (!ignored) problems += "\n  unexpected tensor " + key + " " + shape_string(blob.shape);
   }
   if (!problems.empty()) {
-    throw std::runtime_error(source + ": weights do not match the model:" + problems);
+    throw std::invalid_argument(source + ": weights do not match the model:" + problems);
   }
 }
 

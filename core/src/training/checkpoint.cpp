@@ -47,7 +47,7 @@ CheckpointState load_checkpoint(const fs::path& out_dir, nn::RallNet& net,
   try {
     j = nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(json_path.string() + ": not valid JSON: " + e.what());
+    throw std::invalid_argument(json_path.string() + ": not valid JSON: " + e.what());
   }
   CheckpointState state;
   try {

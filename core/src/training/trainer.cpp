@@ -15,6 +15,7 @@
 #include "rall/core/model_inputs.hpp"
 #include "rall/core/nn/kalman_filter.hpp"
 #include "rall/core/nn/rall_net.hpp"
+#include "rall/core/progress.hpp"
 #include "training_samples.hpp"
 #include "training_steps.hpp"
 #include "validation.hpp"
@@ -67,13 +68,6 @@ bool plateaued(const TrainingOptions& o, const nlohmann::json& history, int64_t 
   if (!then) return false;
   const double before = then->at("error").get<double>();
   return std::abs(error - before) < o.early_stop_change * before;
-}
-
-std::string eta_text(double seconds) {
-  const long s = static_cast<long>(seconds);
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
-  return buf;
 }
 
 }  // namespace
@@ -153,6 +147,7 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
   std::ofstream log(log_path, std::ios::app);
   TrainingResult result;
   const int64_t first_step = state.step;
+  Progress progress("train " + o.stage, progress_mode(run.quiet), first_step);
   auto validate = [&] {
     return o.stage == "identity" ? validate_identity(net, validation)
                                  : validate_offsets(net, validation);
@@ -198,7 +193,6 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
     next_l12 = std::async(std::launch::async, prepare_l12, state.step);
   else
     next_l3 = std::async(std::launch::async, prepare_l3, state.step);
-  const auto start = std::chrono::steady_clock::now();
   double smoothed = std::nan("");
   for (int64_t step = state.step; step < o.steps; ++step) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -240,29 +234,21 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
       stop = plateaued(o, state.validation_history, state.step, v.error);
       state.validation_history.push_back({{"step", state.step}, {"error", v.error}});
       keep_if_best(v);
-      if (!run.quiet)
-        std::fprintf(stderr, "\nvalidation at step %lld: %s\n", static_cast<long long>(state.step),
-                     v.text.c_str());
+      progress.note("validation at step " + std::to_string(state.step) + ": " + v.text);
     }
     log << entry.dump() << "\n";
     log.flush();
     if (state.step % o.checkpoint_every == 0 || state.step == o.steps || stop)
       save_checkpoint(run.out_dir, net, optimizer, state);
-    if (!run.quiet) {
-      const double elapsed =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double rate = (state.step - first_step) / std::max(elapsed, 1e-9);
-      std::fprintf(stderr, "\rtrain %s: step %lld/%lld  loss %.4f  %.2f steps/s  ETA %s   ",
-                   o.stage.c_str(), static_cast<long long>(state.step),
-                   static_cast<long long>(o.steps), smoothed, rate,
-                   eta_text((o.steps - state.step) / std::max(rate, 1e-9)).c_str());
-    }
+    char loss_text[32];
+    std::snprintf(loss_text, sizeof loss_text, "loss %.4f", smoothed);
+    progress.update(state.step, o.steps, loss_text);
     if (stop) {
       result.early_stopped = true;
       break;
     }
   }
-  if (!run.quiet) std::fprintf(stderr, "\n");
+  progress.finish();
   if (next_l12.valid()) next_l12.wait();
   if (next_l3.valid()) next_l3.wait();
   nn::save_model(run.out_dir / "model.safetensors", net);

@@ -3,7 +3,6 @@
 #include <openssl/evp.h>
 
 #include <array>
-#include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <memory>
@@ -13,30 +12,12 @@
 #ifndef RALL_VERSION
 #define RALL_VERSION "0.0.0"
 #endif
-#ifndef RALL_SOURCE_DIR
-#define RALL_SOURCE_DIR "."
-#endif
 
 namespace rall::tools {
 
 namespace {
 std::string g_command_line = "rall";
 
-std::string run_and_read(const std::string& command) {
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
-  if (!pipe) return {};
-  std::string out;
-  std::array<char, 256> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe.get()) != nullptr) out += buffer.data();
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return out;
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
 std::string cpu_model() {
   std::ifstream in("/proc/cpuinfo");
   std::string line;
@@ -76,13 +57,14 @@ std::string sha256_file(const std::filesystem::path& path) {
   return out;
 }
 
+const char* build_commit();  // generated at build time (cmake/write_build_commit.cmake)
+
 std::string git_commit() {
-  const std::string dir = shell_quote(RALL_SOURCE_DIR);
-  const std::string commit = run_and_read("git -C " + dir + " rev-parse HEAD 2>/dev/null");
-  if (commit.empty()) return "unknown";
-  const std::string dirty =
-      run_and_read("git -C " + dir + " status --porcelain --untracked-files=no 2>/dev/null");
-  return dirty.empty() ? commit : commit + "-dirty";
+  return build_commit();
+}
+
+std::string version_line() {
+  return std::string("rall ") + RALL_VERSION + " (commit " + build_commit() + ")";
 }
 
 std::string utc_timestamp() {

@@ -9,7 +9,8 @@
 namespace rall::tools {
 
 std::string sha256_file(const std::filesystem::path& path);  // lowercase hex; throws if unreadable
-std::string git_commit();     // commit of the source tree (with "-dirty"), or "unknown"
+std::string version_line();   // "rall <version> (commit <commit>)", for --version
+std::string git_commit();     // commit the binary was built from (with "-dirty"), or "unknown"
 std::string utc_timestamp();  // ISO 8601, e.g. 2026-12-14T03:08:05Z
 std::string command_line();   // as recorded by set_command_line
 

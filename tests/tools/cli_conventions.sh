@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# The command-line conventions every subcommand shares (tools/README.md): --version, the exit
+# codes (0 ok, 1 internal error, 2 bad input, 3 a check failed) and progress output (a live line
+# only on a terminal, log lines when redirected, nothing with --quiet).
+set -uo pipefail
+rall="$1"; work="$2"
+rm -rf "$work"; mkdir -p "$work"
+failures=0
+expect_rc() {  # expected code, description, then the command
+  local want="$1" what="$2"; shift 2
+  "$@" > "$work/out.txt" 2> "$work/err.txt"
+  local got=$?
+  if [ "$got" -ne "$want" ]; then
+    echo "FAIL: $what: exit $got, expected $want"; sed 's/^/  /' "$work/err.txt" | head -5
+    failures=$((failures + 1))
+  fi
+}
+
+# --version: the version and the commit the binary was built from.
+expect_rc 0 "--version" "$rall" --version
+grep -Eq '^rall [0-9]+\.[0-9]+\.[0-9]+ \(commit ([0-9a-f]{40}(-dirty)?|unknown)\)$' "$work/out.txt" ||
+  { echo "FAIL: --version printed '$(cat "$work/out.txt")'"; failures=$((failures + 1)); }
+
+# 2: every CLI11 parse or validation error, and every bad input file or argument.
+printf '0 0 0\n1 0 0\n2 0 0\n' > "$work/gt.txt"
+printf '0 0 0\n1 0 0\nnot a number\n' > "$work/bad.txt"
+echo '{"truncated": ' > "$work/bad.json"
+printf 'not safetensors' > "$work/bad.safetensors"
+expect_rc 2 "no subcommand" "$rall"
+expect_rc 2 "unknown subcommand" "$rall" no-such-command
+expect_rc 2 "unknown option" "$rall" evaluate --gt "$work/gt.txt" --est "$work/gt.txt" --no-such-option
+expect_rc 2 "missing input file" "$rall" evaluate --gt "$work/missing.txt" --est "$work/gt.txt"
+expect_rc 2 "non-numeric option" "$rall" search --sequence "$work" --samples abc --out "$work/s.json"
+expect_rc 2 "option outside its set" "$rall" track --sequence "$work" --filter nope --out "$work/t"
+expect_rc 2 "malformed trajectory line" "$rall" evaluate --format rall --gt "$work/gt.txt" --est "$work/bad.txt"
+grep -q "bad.txt" "$work/err.txt" || { echo "FAIL: the error does not name bad.txt"; failures=$((failures + 1)); }
+expect_rc 2 "unknown sequence name" "$rall" dataset build no-such-sequence --data "$work" --out "$work/ds"
+expect_rc 2 "bad JSON" "$rall" check --baseline "$work/bad.json" --report "$work/bad.json"
+expect_rc 2 "an image that is not one" \
+  "$rall" embed --weights "$work/bad.safetensors" --scan "$work/gt.txt" --map "$work/gt.txt" --out "$work/e"
+
+# 3: a check failed.
+echo '{"ate": {"rmse_m": 1.0}}' > "$work/base.json"
+echo '{"ate": {"rmse_m": 2.0}}' > "$work/moved.json"
+expect_rc 0 "check within tolerance" "$rall" check --baseline "$work/base.json" --report "$work/base.json"
+expect_rc 3 "check that moved" "$rall" check --baseline "$work/base.json" --report "$work/moved.json"
+
+# 1: an internal or environment error (here an output that cannot be written).
+expect_rc 1 "unwritable output" "$rall" evaluate --format rall --gt "$work/gt.txt" --est "$work/gt.txt" --out /proc/rall-cannot-write/report.json
+
+# Progress: log lines when stderr is redirected, a live line when asked for, nothing with --quiet.
+"$rall" world --out "$work/world" --seed 3 --frames 300 > /dev/null
+"$rall" simulate --map "$work/world/map.json" --poses "$work/world/gt.txt" --sensor cts350x \
+  --frames 0:6 --seed 5 --out "$work/seq" --threads 1 > /dev/null 2> "$work/simulate.log"
+expect_rc 2 "weights that are not safetensors" \
+  "$rall" track --sequence "$work/seq" --weights "$work/bad.safetensors" --frames 0:2 --out "$work/t" --quiet
+odometry() { "$rall" odometry --sequence "$work/seq" --out "$work/odom.txt" "$@" > /dev/null; }
+odometry 2> "$work/log.txt"
+RALL_PROGRESS=live odometry 2> "$work/live.txt"
+odometry --quiet 2> "$work/quiet.txt"
+for f in simulate.log log.txt; do
+  if grep -q $'\r' "$work/$f"; then echo "FAIL: $f (redirected) holds carriage returns"; failures=$((failures + 1)); fi
+done
+grep -q "simulate: 6/6" "$work/simulate.log" || { echo "FAIL: no final simulate line"; failures=$((failures + 1)); }
+grep -q "odometry: frame: 6/6" "$work/log.txt" || { echo "FAIL: no final odometry log line"; failures=$((failures + 1)); }
+grep -q $'\r' "$work/live.txt" || { echo "FAIL: RALL_PROGRESS=live wrote no live line"; failures=$((failures + 1)); }
+if grep -q "odometry: frame" "$work/quiet.txt"; then echo "FAIL: --quiet printed progress"; failures=$((failures + 1)); fi
+
+[ "$failures" -eq 0 ] && echo "cli conventions: all checks passed"
+exit "$failures"
