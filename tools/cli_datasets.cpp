@@ -156,6 +156,9 @@ std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app) {
   odom->add_option("--cov", oa->cov, "Per-step covariances (9 numbers per line)");
   odom->add_option("--report", oa->report, "JSON report of the integrated odometry against GT");
   odom->add_option("--params", oa->params, "Odometry parameters JSON")->check(CLI::ExistingFile);
+  odom->add_option("--tum", oa->tum,
+                   "Also write the integrated poses as TUM (radar stamps, z = 0)");
+  odom->add_option("--kitti", oa->kitti, "Also write the integrated poses as KITTI 3x4 rows");
   odom->add_flag("--quiet", oa->quiet, kQuietHelp);
   out.push_back({odom, [oa] { return run_odometry(*oa); }});
 

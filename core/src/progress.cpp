@@ -43,7 +43,7 @@ std::string Progress::line(long long done, long long total, const std::string& t
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double rate = (done - first_done_) / std::max(elapsed, 1e-9);
-  std::string out = label_ + ": " + std::to_string(done) + "/" + std::to_string(total);
+  std::string out = label_ + " " + std::to_string(done) + "/" + std::to_string(total);
   if (!text.empty()) out += "  " + text;
   char buffer[96];
   std::snprintf(buffer, sizeof buffer, "  %.2f/s  elapsed %s  ETA %s", rate,
@@ -82,7 +82,7 @@ void Progress::note(const std::string& text) {
   if (mode_ == ProgressMode::kQuiet) return;
   if (live_line_open_) std::fprintf(stderr, "\n");
   live_line_open_ = false;
-  std::fprintf(stderr, "%s: %s\n", label_.c_str(), text.c_str());
+  std::fprintf(stderr, "%s\n", text.c_str());
 }
 
 void Progress::finish() {

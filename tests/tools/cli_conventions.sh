@@ -61,8 +61,8 @@ odometry --quiet 2> "$work/quiet.txt"
 for f in simulate.log log.txt; do
   if grep -q $'\r' "$work/$f"; then echo "FAIL: $f (redirected) holds carriage returns"; failures=$((failures + 1)); fi
 done
-grep -q "simulate: 6/6" "$work/simulate.log" || { echo "FAIL: no final simulate line"; failures=$((failures + 1)); }
-grep -q "odometry: frame: 6/6" "$work/log.txt" || { echo "FAIL: no final odometry log line"; failures=$((failures + 1)); }
+grep -q "simulate: frame 6/6" "$work/simulate.log" || { echo "FAIL: no final simulate line"; failures=$((failures + 1)); }
+grep -q "odometry: frame 6/6" "$work/log.txt" || { echo "FAIL: no final odometry log line"; failures=$((failures + 1)); }
 grep -q $'\r' "$work/live.txt" || { echo "FAIL: RALL_PROGRESS=live wrote no live line"; failures=$((failures + 1)); }
 if grep -q "odometry: frame" "$work/quiet.txt"; then echo "FAIL: --quiet printed progress"; failures=$((failures + 1)); fi
 

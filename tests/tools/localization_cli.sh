@@ -27,10 +27,15 @@ done
 track() {  # name, then rall track options
   local name="$1"; shift
   "$rall" track --sequence "$work/seq" --frames 0:12 --out "$work/runs/$name" --quiet "$@" > /dev/null
-  for f in est.txt cov.txt timings.csv track.png error.png report.json; do
+  for f in est.txt est.tum est.kitti cov.txt timings.csv track.png error.png report.json; do
     test -s "$work/runs/$name/$f" || { echo "missing $work/runs/$name/$f"; exit 1; }
   done
   test "$(wc -l < "$work/runs/$name/est.txt")" -eq 12
+  test "$(wc -l < "$work/runs/$name/est.tum")" -eq 12
+  # est.tum and est.kitti are the same estimate: rall evaluate reads both back to one ATE.
+  "$rall" evaluate --gt "$work/runs/$name/est.kitti" --est "$work/runs/$name/est.tum" \
+    --out "$work/runs/$name/self.json" > /dev/null
+  grep -m1 '"trans_rmse_m"' "$work/runs/$name/self.json" | grep -Eq ': (0(\.0)?|[0-9.]+e-[0-9]+),?$'
   grep -q '"radar_source": "simulated"' "$work/runs/$name/report.json"
 }
 track ro --filter ro

@@ -9,7 +9,13 @@ rm -rf "$work"; mkdir -p "$work"
 printf '{"image": "map.png", "res_m": 0.25, "convention_abcd": [-800, 1200, -500, 1500]}\n' > "$work/map.json"
 ln -sf "$data/rall-official/maps/oxford_laser_map.png" "$work/map.png"
 "$rall" dataset init "$data/robotcar-sample" --layout robotcar --map "$work/map.json" --out "$work/seq"
-"$rall" odometry --sequence "$work/seq" --out "$work/odom.txt" --report "$work/report.json"
+"$rall" odometry --sequence "$work/seq" --out "$work/odom.txt" --report "$work/report.json" \
+  --tum "$work/odom.tum" --kitti "$work/odom.kitti"
 test "$(wc -l < "$work/odom.txt")" -eq 10
+test "$(wc -l < "$work/odom.tum")" -eq 11
+test "$(wc -l < "$work/odom.kitti")" -eq 11
+# TUM stamps are the scans' (RobotCar names them by microsecond): 1547131046.35378 first.
+head -1 "$work/odom.tum" | grep -q '^1547131046\.35'
+awk 'NR > 1 && $1 <= last { print "stamps must increase"; exit 1 } { last = $1 }' "$work/odom.tum"
 awk '{ if ($1 < 1.5 || $1 > 2.6) { print "step " NR " forward " $1 " m"; bad = 1 } } END { exit bad }' "$work/odom.txt"
 grep -q '"radar_source": "real"' "$work/report.json"

@@ -61,6 +61,7 @@ struct SimCompareArgs {
 };
 struct OdometryArgs {
   std::string sequence, out, cov, report, params;
+  std::string tum, kitti;  // the integrated poses for evo / the KITTI tools ("" : not written)
   bool quiet = false;
 };
 // ICP radar odometry over a sequence folder: OUT in the release's dx dy dtheta format.

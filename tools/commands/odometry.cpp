@@ -55,6 +55,15 @@ int run_odometry(const OdometryArgs& args) {
   progress.finish();
   datasets::write_odometry_steps_file(args.out, steps);
   if (!args.cov.empty()) metrics::write_covariances(args.cov, covariances);
+  if (!args.tum.empty() || !args.kitti.empty()) {
+    metrics::Trajectory stamped = datasets::to_trajectory(poses);
+    for (std::size_t i = 0; i < poses.size(); ++i)
+      stamped.stamps_s.push_back(static_cast<double>(sequence.frame(i).stamp_ns) * 1e-9);
+    if (!args.tum.empty())
+      metrics::write_trajectory(args.tum, stamped, metrics::TrajectoryFormat::kTum);
+    if (!args.kitti.empty())
+      metrics::write_trajectory(args.kitti, stamped, metrics::TrajectoryFormat::kKitti);
+  }
   std::cout << "rall odometry: " << steps.size() << " steps of " << sequence.description().name
             << " -> " << args.out << "\n";
   if (!args.report.empty()) {

@@ -65,7 +65,7 @@ int simulate(datasets::SimulationRequest request, const fs::path& out, bool quie
   std::cout << "rall simulate: " << request.name << ", " << request.sensor.name << " in the "
             << request.layout << " layout, frames " << request.first << ":" << request.end << " of "
             << request.route.size() << ", seed " << request.seed << " -> " << out.string() << "\n";
-  request.progress = progress_of("simulate", quiet);
+  request.progress = progress_of("simulate: frame", quiet);
   const auto summary = datasets::write_simulated_sequence(request, out);
   std::cout << "rendered " << summary.rendered << " frames, kept " << summary.kept
             << " already written; " << (out / "sequence.json").string() << "\n";

@@ -142,6 +142,14 @@ void write_track_outputs(const fs::path& out, const SequenceInputs& inputs,
                          double diverge_frames) {
   fs::create_directories(out);
   datasets::write_pose2_file(out / "est.txt", record.estimates);
+  // The same estimate for evo and the KITTI tools: TUM with the frames' radar stamps (z = 0).
+  metrics::Trajectory stamped = datasets::to_trajectory(record.estimates);
+  for (std::size_t k = 0; k < record.estimates.size(); ++k)
+    stamped.stamps_s.push_back(
+        static_cast<double>(inputs.sequence().frame(static_cast<std::size_t>(first) + k).stamp_ns) *
+        1e-9);
+  metrics::write_trajectory(out / "est.tum", stamped, metrics::TrajectoryFormat::kTum);
+  metrics::write_trajectory(out / "est.kitti", stamped, metrics::TrajectoryFormat::kKitti);
   metrics::write_covariances(out / "cov.txt", record.covariances);
   write_timings_csv(out / "timings.csv", record.timings, first);
   const ErrorsAlong errors = errors_along(record);

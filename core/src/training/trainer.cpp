@@ -147,7 +147,7 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
   std::ofstream log(log_path, std::ios::app);
   TrainingResult result;
   const int64_t first_step = state.step;
-  Progress progress("train " + o.stage, progress_mode(run.quiet), first_step);
+  Progress progress("train " + o.stage + ": step", progress_mode(run.quiet), first_step);
   auto validate = [&] {
     return o.stage == "identity" ? validate_identity(net, validation)
                                  : validate_offsets(net, validation);
@@ -234,7 +234,8 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
       stop = plateaued(o, state.validation_history, state.step, v.error);
       state.validation_history.push_back({{"step", state.step}, {"error", v.error}});
       keep_if_best(v);
-      progress.note("validation at step " + std::to_string(state.step) + ": " + v.text);
+      progress.note("train " + o.stage + ": validation at step " + std::to_string(state.step) +
+                    ": " + v.text);
     }
     log << entry.dump() << "\n";
     log.flush();

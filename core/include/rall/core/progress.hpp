@@ -17,6 +17,8 @@ enum class ProgressMode {
 // overrides the terminal test (for tests and for `script`-like wrappers).
 ProgressMode progress_mode(bool quiet);
 
+// Lines read "<label> <done>/<total>  <text>  <rate>/s  elapsed ..  ETA ..", so a label names
+// its unit: "track kf/net: frame", "train l12: step".
 class Progress {
  public:
   // `first_done`: units already done when the command started (a resumed run), for the rate.
