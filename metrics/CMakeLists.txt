@@ -1,6 +1,7 @@
 # rall_metrics: trajectory I/O and metrics. Depends on Eigen and nlohmann-json only, never core.
 add_library(rall_metrics STATIC
   src/alignment.cpp
+  src/association.cpp
   src/ate.cpp
   src/input_error.cpp
   src/kitti_drift.cpp

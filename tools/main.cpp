@@ -39,6 +39,22 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   evaluate->add_option("--lengths", ev.lengths, "KITTI segment lengths in metres")->delimiter(',');
   evaluate->add_flag("--strict", ev.strict, "Different lengths of GT and estimate are an error");
+  evaluate
+      ->add_option("--gt-stamps", ev.gt_stamps, "Stamps of the GT poses (first number per line)")
+      ->check(CLI::ExistingFile);
+  evaluate->add_option("--est-stamps", ev.est_stamps, "Stamps of the estimated poses")
+      ->check(CLI::ExistingFile);
+  evaluate
+      ->add_option("--stamps-unit", ev.stamps_unit, "Unit of the stamps files: s | ms | us | ns")
+      ->check(CLI::IsMember({"s", "ms", "us", "ns"}))
+      ->capture_default_str();
+  evaluate
+      ->add_option("--t-max-diff", ev.t_max_diff_s,
+                   "Largest stamp difference of a pair [s] (pairing by time, as evo's t_max_diff)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  evaluate->add_option("--t-offset", ev.t_offset_s, "Added to the estimate's stamps [s]")
+      ->capture_default_str();
   evaluate->add_option("--out", ev.out, "Write the JSON report here");
 
   TableRoArgs ro;

@@ -5,4 +5,5 @@ rall_add_test(test_metrics
   test_rpg_relative.cpp
   test_rpe_nees_offsets.cpp
   test_cfear_fixtures.cpp
+  test_association.cpp
   LIBS rall_metrics)

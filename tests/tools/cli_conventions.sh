@@ -39,6 +39,16 @@ expect_rc 2 "bad JSON" "$rall" check --baseline "$work/bad.json" --report "$work
 expect_rc 2 "an image that is not one" \
   "$rall" embed --weights "$work/bad.safetensors" --scan "$work/gt.txt" --map "$work/gt.txt" --out "$work/e"
 
+# rall evaluate pairs TUM poses by stamp: an estimate at half the GT's rate, 30 ms late, pairs
+# 3 of 5 and measures zero error; with a --t-max-diff below the lag too few pair (exit 2).
+printf '0 0 0 0 0 0 0 1\n0.25 1 0 0 0 0 0 1\n0.5 2 0 0 0 0 0 1\n0.75 3 0 0 0 0 0 1\n1.0 4 0 0 0 0 0 1\n' > "$work/gt.tum"
+printf '0.03 0 0 0 0 0 0 1\n0.53 2 0 0 0 0 0 1\n1.03 4 0 0 0 0 0 1\n' > "$work/est.tum"
+expect_rc 0 "evaluate by stamp" "$rall" evaluate --gt "$work/gt.tum" --est "$work/est.tum" --out "$work/by_stamp.json"
+grep -q '"by": "timestamp"' "$work/by_stamp.json" && grep -q '"matched": 3' "$work/by_stamp.json" &&
+  grep -q '"gt_unmatched": 2' "$work/by_stamp.json" && grep -m1 '"trans_rmse_m"' "$work/by_stamp.json" | grep -q ': 0.0' ||
+  { echo "FAIL: TUM pairing by stamp"; failures=$((failures + 1)); }
+expect_rc 2 "too few poses pair" "$rall" evaluate --gt "$work/gt.tum" --est "$work/est.tum" --t-max-diff 0.01
+
 # 3: a check failed.
 echo '{"ate": {"rmse_m": 1.0}}' > "$work/base.json"
 echo '{"ate": {"rmse_m": 2.0}}' > "$work/moved.json"

@@ -1,7 +1,10 @@
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "commands.hpp"
+#include "rall/metrics/association.hpp"
 #include "rall/metrics/input_error.hpp"
 #include "rall/metrics/report.hpp"
 #include "rall/metrics/trajectory_io.hpp"
@@ -19,6 +22,69 @@ TrajectoryFormat resolve_format(const std::string& requested, const std::string&
                            : metrics::parse_trajectory_format(requested);
 }
 
+double seconds_per_unit(const std::string& unit) {
+  if (unit == "s") return 1.0;
+  if (unit == "ms") return 1e-3;
+  if (unit == "us") return 1e-6;
+  if (unit == "ns") return 1e-9;
+  throw std::invalid_argument("--stamps-unit: '" + unit + "' (expected s, ms, us or ns)");
+}
+
+// One stamp per pose from the first number of each non-empty line (a RobotCar
+// radar.timestamps file, a list of stamps, a TUM file).
+void attach_stamps(metrics::Trajectory& trajectory, const std::string& path, double scale) {
+  std::ifstream in(path);
+  if (!in) metrics::throw_input_error(path, 0, "cannot open the stamps file");
+  std::vector<double> stamps;
+  std::string line;
+  for (std::size_t number = 1; std::getline(in, line); ++number) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    std::istringstream fields(line);
+    double stamp = 0.0;
+    if (!(fields >> stamp)) metrics::throw_input_error(path, number, "expected a stamp first");
+    stamps.push_back(stamp * scale);
+  }
+  if (stamps.size() != trajectory.size())
+    metrics::throw_input_error(path, 0,
+                               std::to_string(stamps.size()) + " stamps for " +
+                                   std::to_string(trajectory.size()) + " poses");
+  trajectory.stamps_s = std::move(stamps);
+}
+
+// By timestamp when both sides have stamps (keeping only the pairs, in place), else by index.
+nlohmann::json pair_poses(metrics::Trajectory& gt, metrics::Trajectory& est,
+                          std::optional<std::vector<metrics::Cov3>>& covariances,
+                          const EvaluateArgs& args) {
+  if (gt.stamps_s.empty() || est.stamps_s.empty())
+    return {{"by", "index"},
+            {"why", std::string(gt.stamps_s.empty() ? "the GT" : "the estimate") +
+                        " has no stamps (pass --gt-stamps / --est-stamps to pair by time)"}};
+  const metrics::AssociationOptions options{args.t_max_diff_s, args.t_offset_s};
+  const metrics::Association a = metrics::associate_by_stamp(gt.stamps_s, est.stamps_s, options);
+  const std::size_t shorter = std::min(gt.size(), est.size());
+  if (2 * a.gt_index.size() < shorter)
+    throw std::invalid_argument("only " + std::to_string(a.gt_index.size()) + " of " +
+                                std::to_string(shorter) + " poses pair within --t-max-diff " +
+                                std::to_string(args.t_max_diff_s) + " s (with --t-offset " +
+                                std::to_string(args.t_offset_s) +
+                                " s); check the stamps' units and offset");
+  if (covariances) {
+    std::vector<metrics::Cov3> kept;
+    for (std::size_t i : a.est_index)
+      if (i < covariances->size()) kept.push_back((*covariances)[i]);
+    *covariances = std::move(kept);
+  }
+  gt = metrics::select_poses(gt, a.gt_index);
+  est = metrics::select_poses(est, a.est_index);
+  return {{"by", "timestamp"},
+          {"matched", a.gt_index.size()},
+          {"gt_unmatched", a.gt_unmatched},
+          {"est_unmatched", a.est_unmatched},
+          {"max_abs_diff_s", a.max_abs_diff_s},
+          {"t_max_diff_s", args.t_max_diff_s},
+          {"t_offset_s", args.t_offset_s}};
+}
+
 }  // namespace
 
 int run_evaluate(const EvaluateArgs& args) {
@@ -30,11 +96,22 @@ int run_evaluate(const EvaluateArgs& args) {
   if (gt_format == TrajectoryFormat::kRallRel) {
     throw std::invalid_argument("GT must be absolute poses; pass --gt-format rall, kitti or tum");
   }
-  const metrics::Trajectory gt = metrics::read_trajectory(args.gt, gt_format);
-  const metrics::Trajectory est =
+  metrics::Trajectory gt = metrics::read_trajectory(args.gt, gt_format);
+  metrics::Trajectory est =
       est_format == TrajectoryFormat::kRallRel
           ? metrics::integrate_odometry(gt.poses.front(), metrics::read_odometry_steps(args.est))
           : metrics::read_trajectory(args.est, est_format);
+
+  const double scale = seconds_per_unit(args.stamps_unit);
+  if (!args.gt_stamps.empty()) attach_stamps(gt, args.gt_stamps, scale);
+  if (!args.est_stamps.empty()) attach_stamps(est, args.est_stamps, scale);
+  std::optional<std::vector<metrics::Cov3>> covariances;
+  std::vector<std::filesystem::path> inputs = {args.gt, args.est};
+  if (!args.cov.empty()) {
+    covariances = metrics::read_covariances(args.cov);
+    inputs.emplace_back(args.cov);
+  }
+  const nlohmann::json association = pair_poses(gt, est, covariances, args);
 
   if (gt.size() != est.size()) {
     const std::string note =
@@ -44,11 +121,7 @@ int run_evaluate(const EvaluateArgs& args) {
               << metrics::common_length(gt, est) << "\n";
   }
 
-  std::optional<std::vector<metrics::Cov3>> covariances;
-  std::vector<std::filesystem::path> inputs = {args.gt, args.est};
-  if (!args.cov.empty()) {
-    covariances = metrics::read_covariances(args.cov);
-    inputs.emplace_back(args.cov);
+  if (covariances) {
     if (covariances->size() < metrics::common_length(gt, est)) {
       const std::string note = args.cov + " has " + std::to_string(covariances->size()) +
                                " covariances for " +
@@ -67,6 +140,7 @@ int run_evaluate(const EvaluateArgs& args) {
   nlohmann::json report = metrics::evaluate_trajectory(gt, est, covariances, options);
   report["formats"] = {{"gt", metrics::format_name(gt_format)},
                        {"est", metrics::format_name(est_format)}};
+  report["association"] = association;
   report["provenance"] = make_provenance(inputs, "none");
   print_summary(std::cout, report);
   if (!args.out.empty()) {

@@ -18,6 +18,14 @@ std::string num(const nlohmann::json& j, const char* key, const char* fmt = "%.3
 
 void print_summary(std::ostream& out, const nlohmann::json& r) {
   out << "frames " << r.value("frames", 0) << ", GT path " << num(r, "length_m", "%.1f") << " m\n";
+  if (r.contains("association") && r["association"].value("by", "") == "timestamp") {
+    const auto& a = r["association"];
+    out << "paired by timestamp: " << a.value("matched", 0) << " pairs (unmatched: GT "
+        << a.value("gt_unmatched", 0) << ", estimate " << a.value("est_unmatched", 0)
+        << "; largest |dt| " << num(a, "max_abs_diff_s", "%.3f") << " s)\n";
+  } else if (r.contains("association")) {
+    out << "paired by index: " << r["association"].value("why", "") << "\n";
+  }
   const auto& ate = r["ate"];
   out << "ATE (align " << ate.value("align", "?") << "): trans RMSE " << num(ate, "trans_rmse_m")
       << " m, median " << num(ate, "trans_median_m") << " m; rot RMSE " << num(ate, "rot_rmse_deg")
