@@ -55,7 +55,33 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   evaluate->add_option("--t-offset", ev.t_offset_s, "Added to the estimate's stamps [s]")
       ->capture_default_str();
+  evaluate->add_option("--rpe-delta", ev.rpe_delta, "RPE pair distance (in --rpe-unit)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  evaluate->add_option("--rpe-unit", ev.rpe_unit, "frames | m (metres of GT path)")
+      ->check(CLI::IsMember({"frames", "m"}))
+      ->capture_default_str();
+  evaluate->add_flag("--all-pairs", ev.rpe_all_pairs,
+                     "RPE from every pose, not consecutive pairs (evo's --all_pairs)");
   evaluate->add_option("--out", ev.out, "Write the JSON report here");
+
+  ConvertArgs cv;
+  auto* convert = app.add_subcommand("convert", "Convert a trajectory between formats");
+  convert->add_option("--in", cv.in, "Input trajectory")->required()->check(CLI::ExistingFile);
+  convert->add_option("--from", cv.from, "rall | rall-rel | kitti | tum (default: detect)")
+      ->check(CLI::IsMember({"rall", "rall-rel", "kitti", "tum"}));
+  convert->add_option("--to", cv.to, "rall | rall-rel | kitti | tum")
+      ->required()
+      ->check(CLI::IsMember({"rall", "rall-rel", "kitti", "tum"}));
+  convert->add_option("--out", cv.out, "Output file (written atomically)")->required();
+  convert->add_option("--stamps", cv.stamps, "Stamps of the poses (first number per line)")
+      ->check(CLI::ExistingFile);
+  convert->add_option("--stamps-unit", cv.stamps_unit, "s | ms | us | ns")
+      ->check(CLI::IsMember({"s", "ms", "us", "ns"}))
+      ->capture_default_str();
+  convert->add_option("--start", cv.start, "X Y THETA_DEG where rall-rel steps begin")
+      ->expected(3)
+      ->capture_default_str();
 
   TableRoArgs ro;
   auto* table = app.add_subcommand("table", "Regenerate one of the paper's tables");
@@ -204,6 +230,7 @@ int main(int argc, char** argv) {
     for (const auto& registered : registered_commands)
       if (*registered.command) return registered.run();
     if (*evaluate) return run_evaluate(ev);
+    if (*convert) return run_convert(cv);
     if (*table_ro) return run_table_ro(ro);
     if (*table_tracking)
       return run_table_tracking(tracking_runs, tracking_out,

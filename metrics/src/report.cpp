@@ -1,5 +1,7 @@
 #include "rall/metrics/report.hpp"
 
+#include <cmath>
+
 #include <string>
 
 namespace rall::metrics {
@@ -51,14 +53,18 @@ json to_json(const RpgResult& r) {
 }
 
 json to_json(const RpeResult& r) {
-  return {{"pairs", r.pairs},
-          {"delta_frames", 1},
-          {"trans_mean_m", r.trans_mean_m},
-          {"trans_std_m", r.trans_std_m},
-          {"trans_rmse_m", r.trans_rmse_m},
-          {"rot_mean_deg", r.rot_mean_deg},
-          {"rot_std_deg", r.rot_std_deg},
-          {"rot_rmse_deg", r.rot_rmse_deg}};
+  json j = {{"pairs", r.pairs},
+            {"delta", r.options.delta},
+            {"delta_unit", rpe_unit_name(r.options.unit)},
+            {"all_pairs", r.options.all_pairs},
+            {"trans_mean_m", r.trans_mean_m},
+            {"trans_std_m", r.trans_std_m},
+            {"trans_rmse_m", r.trans_rmse_m},
+            {"rot_mean_deg", r.rot_mean_deg},
+            {"rot_std_deg", r.rot_std_deg},
+            {"rot_rmse_deg", r.rot_rmse_deg}};
+  if (r.options.unit == RpeUnit::kFrames) j["delta_frames"] = std::llround(r.options.delta);
+  return j;
 }
 
 json to_json(const NeesResult& r) {
@@ -90,7 +96,7 @@ TrajectoryEvaluation evaluate_trajectory_parts(const Trajectory& gt, const Traje
   e.kitti_segments =
       kitti_segment_errors(gt, est, options.kitti_lengths_m, options.kitti_step_frames);
   e.rpg = compute_rpg_relative(gt, est, options.rpg);
-  e.rpe = compute_rpe(gt, est, 1);
+  e.rpe = compute_rpe(gt, est, options.rpe);
   if (covariances) e.nees = compute_nees(gt, est, *covariances);
   return e;
 }

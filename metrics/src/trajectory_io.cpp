@@ -225,4 +225,29 @@ void write_covariances(const std::filesystem::path& path, const std::vector<Cov3
   write_text_atomically(path, out);
 }
 
+double seconds_per_stamp_unit(const std::string& unit) {
+  if (unit == "s") return 1.0;
+  if (unit == "ms") return 1e-3;
+  if (unit == "us") return 1e-6;
+  if (unit == "ns") return 1e-9;
+  throw std::invalid_argument("stamps unit '" + unit + "' (expected s, ms, us or ns)");
+}
+
+std::vector<double> read_stamps_file(const std::filesystem::path& path, double seconds_per_unit) {
+  std::ifstream in(path);
+  if (!in) throw_input_error(path.string(), 0, "cannot open the stamps file");
+  std::vector<double> stamps;
+  std::string line;
+  for (std::size_t number = 1; std::getline(in, line); ++number) {
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream fields(line);
+    double stamp = 0.0;
+    if (!(fields >> stamp) || !std::isfinite(stamp))
+      throw_input_error(path.string(), number, "expected a stamp as the first number");
+    stamps.push_back(stamp * seconds_per_unit);
+  }
+  return stamps;
+}
+
 }  // namespace rall::metrics

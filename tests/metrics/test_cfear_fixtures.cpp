@@ -52,7 +52,7 @@ TEST_P(CfearFixture, ReproducesEveryPrintedFigure) {
   const AteResult ate = compute_ate(gt, est, Alignment::kFirst);
   expect_printed(ate.trans_rmse_m, printed.at("ATE(m)"), "ATE first-pose aligned");
 
-  const RpeResult rpe = compute_rpe(gt, est, 1);
+  const RpeResult rpe = compute_rpe(gt, est);
   expect_printed(rpe.trans_mean_m, printed.at("RPE(m)"), "RPE mean m");
   expect_printed(rpe.trans_std_m, printed.at("RPE-dev(m)"), "RPE std m");
   expect_printed(rpe.rot_mean_deg, printed.at("RPE(deg)"), "RPE mean deg");

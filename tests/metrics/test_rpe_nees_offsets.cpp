@@ -99,3 +99,27 @@ TEST(Stats, NumpyConventions) {
   EXPECT_DOUBLE_EQ(rmse_of({3, 4}), std::sqrt(12.5));
   EXPECT_TRUE(std::isnan(mean_of({})));
 }
+
+// evo's pair rules: consecutive pairs step by delta, --all_pairs starts at every pose; in metres
+// the GT path decides (here 1 m per pose), and an estimate 10 % long errs 10 % of delta.
+TEST(Rpe, DeltaInFramesAndMetresWithAndWithoutAllPairs) {
+  Trajectory gt, est;
+  for (int i = 0; i < 7; ++i) {
+    gt.poses.push_back(pose_from_xytheta(i, 0, 0));
+    est.poses.push_back(pose_from_xytheta(1.1 * i, 0, 0));
+  }
+  using Pairs = std::vector<std::pair<std::size_t, std::size_t>>;
+  EXPECT_EQ(rpe_pairs(gt, 7, {2, RpeUnit::kFrames, false}), (Pairs{{0, 2}, {2, 4}, {4, 6}}));
+  EXPECT_EQ(rpe_pairs(gt, 7, {2, RpeUnit::kFrames, true}).size(), 5u);
+  EXPECT_EQ(rpe_pairs(gt, 7, {2, RpeUnit::kMetres, false}), (Pairs{{2, 4}, {4, 6}}));
+  EXPECT_EQ(rpe_pairs(gt, 7, {2, RpeUnit::kMetres, true}),
+            (Pairs{{0, 2}, {1, 3}, {2, 4}, {3, 5}, {4, 6}}));
+  // 2.5 m: no pose lies within the 10 % tolerance of any start.
+  EXPECT_TRUE(rpe_pairs(gt, 7, {2.5, RpeUnit::kMetres, true}).empty());
+  const RpeResult r = compute_rpe(gt, est, {3, RpeUnit::kMetres, true});
+  EXPECT_EQ(r.pairs, 4u);
+  EXPECT_NEAR(r.trans_mean_m, 0.3, 1e-12);
+  EXPECT_THROW(rpe_pairs(gt, 7, {0, RpeUnit::kFrames, false}), std::invalid_argument);
+  EXPECT_EQ(parse_rpe_unit("m"), RpeUnit::kMetres);
+  EXPECT_THROW(parse_rpe_unit("deg"), std::invalid_argument);
+}

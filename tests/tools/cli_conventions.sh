@@ -49,6 +49,21 @@ grep -q '"by": "timestamp"' "$work/by_stamp.json" && grep -q '"matched": 3' "$wo
   { echo "FAIL: TUM pairing by stamp"; failures=$((failures + 1)); }
 expect_rc 2 "too few poses pair" "$rall" evaluate --gt "$work/gt.tum" --est "$work/est.tum" --t-max-diff 0.01
 
+# rall convert: release steps with stamps to TUM and back, the steps unchanged to 1e-9; TUM
+# without stamps is refused; rall evaluate --rpe-delta in metres on the TUM files.
+printf '1 0 0.1\n1 0 0.1\n1 0 0.1\n' > "$work/steps.txt"
+printf '100\n200\n300\n400\n' > "$work/stamps_ms.txt"
+expect_rc 0 "convert rall-rel -> tum" "$rall" convert --in "$work/steps.txt" --from rall-rel --to tum \
+  --stamps "$work/stamps_ms.txt" --stamps-unit ms --start 5 0 90 --out "$work/steps.tum"
+head -1 "$work/steps.tum" | grep -q '^0.1 5 0 0 ' || { echo "FAIL: convert's first TUM line"; failures=$((failures + 1)); }
+expect_rc 0 "convert tum -> rall-rel" "$rall" convert --in "$work/steps.tum" --to rall-rel --out "$work/steps_back.txt"
+paste "$work/steps.txt" "$work/steps_back.txt" | awk '{ for (k = 1; k <= 3; ++k) if ((d = $k - $(k + 3)) > 1e-9 || d < -1e-9) bad = 1 } END { exit bad }' ||
+  { echo "FAIL: convert round trip"; failures=$((failures + 1)); }
+expect_rc 2 "TUM without stamps" "$rall" convert --in "$work/steps.txt" --from rall-rel --to tum --out "$work/x.tum"
+expect_rc 0 "RPE in metres" "$rall" evaluate --gt "$work/gt.tum" --est "$work/gt.tum" --rpe-delta 2 --rpe-unit m --out "$work/rpe.json"
+grep -q '"delta_unit": "m"' "$work/rpe.json" && grep -q '"pairs": 1' "$work/rpe.json" ||
+  { echo "FAIL: RPE over 2 m"; failures=$((failures + 1)); }
+
 # 3: a check failed.
 echo '{"ate": {"rmse_m": 1.0}}' > "$work/base.json"
 echo '{"ate": {"rmse_m": 2.0}}' > "$work/moved.json"

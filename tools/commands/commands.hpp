@@ -14,10 +14,19 @@ struct EvaluateArgs {
   std::string gt_stamps, est_stamps;  // stamps for formats without them (first column per line)
   std::string stamps_unit = "s";      // of the stamps files: s | ms | us | ns
   double t_max_diff_s = 0.125, t_offset_s = 0.0;
+  double rpe_delta = 1.0;
+  std::string rpe_unit = "frames";
+  bool rpe_all_pairs = false;
   std::vector<int> lengths;
   bool strict = false;
 };
 int run_evaluate(const EvaluateArgs& args);
+
+struct ConvertArgs {
+  std::string in, from, to, out, stamps, stamps_unit = "s";
+  std::vector<double> start = {0.0, 0.0, 0.0};  // x y theta_deg: where rall-rel steps begin
+};
+int run_convert(const ConvertArgs& args);
 
 struct TableRoArgs {
   std::string data, out, paper;

@@ -22,28 +22,8 @@ TrajectoryFormat resolve_format(const std::string& requested, const std::string&
                            : metrics::parse_trajectory_format(requested);
 }
 
-double seconds_per_unit(const std::string& unit) {
-  if (unit == "s") return 1.0;
-  if (unit == "ms") return 1e-3;
-  if (unit == "us") return 1e-6;
-  if (unit == "ns") return 1e-9;
-  throw std::invalid_argument("--stamps-unit: '" + unit + "' (expected s, ms, us or ns)");
-}
-
-// One stamp per pose from the first number of each non-empty line (a RobotCar
-// radar.timestamps file, a list of stamps, a TUM file).
 void attach_stamps(metrics::Trajectory& trajectory, const std::string& path, double scale) {
-  std::ifstream in(path);
-  if (!in) metrics::throw_input_error(path, 0, "cannot open the stamps file");
-  std::vector<double> stamps;
-  std::string line;
-  for (std::size_t number = 1; std::getline(in, line); ++number) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
-    std::istringstream fields(line);
-    double stamp = 0.0;
-    if (!(fields >> stamp)) metrics::throw_input_error(path, number, "expected a stamp first");
-    stamps.push_back(stamp * scale);
-  }
+  std::vector<double> stamps = metrics::read_stamps_file(path, scale);
   if (stamps.size() != trajectory.size())
     metrics::throw_input_error(path, 0,
                                std::to_string(stamps.size()) + " stamps for " +
@@ -102,7 +82,7 @@ int run_evaluate(const EvaluateArgs& args) {
           ? metrics::integrate_odometry(gt.poses.front(), metrics::read_odometry_steps(args.est))
           : metrics::read_trajectory(args.est, est_format);
 
-  const double scale = seconds_per_unit(args.stamps_unit);
+  const double scale = metrics::seconds_per_stamp_unit(args.stamps_unit);
   if (!args.gt_stamps.empty()) attach_stamps(gt, args.gt_stamps, scale);
   if (!args.est_stamps.empty()) attach_stamps(est, args.est_stamps, scale);
   std::optional<std::vector<metrics::Cov3>> covariances;
@@ -136,6 +116,7 @@ int run_evaluate(const EvaluateArgs& args) {
   options.ate_align = metrics::parse_alignment(args.align);
   options.rpg.align = metrics::parse_alignment(args.rpg_align);
   if (!args.lengths.empty()) options.kitti_lengths_m = args.lengths;
+  options.rpe = {args.rpe_delta, metrics::parse_rpe_unit(args.rpe_unit), args.rpe_all_pairs};
 
   nlohmann::json report = metrics::evaluate_trajectory(gt, est, covariances, options);
   report["formats"] = {{"gt", metrics::format_name(gt_format)},

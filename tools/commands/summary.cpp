@@ -38,7 +38,9 @@ void print_summary(std::ostream& out, const nlohmann::json& r) {
       << "): trans " << num(rpg, "trans_pct_mean") << " % mean, " << num(rpg, "trans_pct_median")
       << " % median; yaw " << num(rpg, "yaw_deg_mean") << " deg mean\n";
   const auto& rpe = r["rpe"];
-  out << "RPE (1 frame): trans " << num(rpe, "trans_mean_m", "%.4f") << " +- "
+  out << "RPE (" << num(rpe, "delta", "%g") << " " << rpe.value("delta_unit", "frames")
+      << (rpe.value("all_pairs", false) ? ", all pairs" : "") << ", " << rpe.value("pairs", 0)
+      << " pairs): trans " << num(rpe, "trans_mean_m", "%.4f") << " +- "
       << num(rpe, "trans_std_m", "%.4f") << " m (RMSE " << num(rpe, "trans_rmse_m", "%.4f")
       << "); rot " << num(rpe, "rot_mean_deg", "%.4f") << " +- " << num(rpe, "rot_std_deg", "%.4f")
       << " deg\n";

@@ -26,6 +26,7 @@ struct EvaluationOptions {
   std::vector<int> kitti_lengths_m = kitti_default_lengths();
   std::size_t kitti_step_frames = 10;
   RpgOptions rpg;
+  RpeOptions rpe;  // evo's defaults: 1 frame, consecutive pairs
 };
 
 // Every metric over the common prefix, keeping the per-frame ATE errors and per-segment KITTI

@@ -1,0 +1,41 @@
+// `rall convert`: a trajectory from any format we read into any format we write.
+#include <iostream>
+
+#include "commands.hpp"
+#include "rall/metrics/input_error.hpp"
+#include "rall/metrics/trajectory_io.hpp"
+
+namespace rall::tools {
+
+int run_convert(const ConvertArgs& args) {
+  using metrics::TrajectoryFormat;
+  const TrajectoryFormat from = args.from.empty() ? metrics::detect_trajectory_format(args.in)
+                                                  : metrics::parse_trajectory_format(args.from);
+  const TrajectoryFormat to = metrics::parse_trajectory_format(args.to);
+  metrics::Trajectory trajectory;
+  if (from == TrajectoryFormat::kRallRel) {
+    if (args.start.size() != 3) throw std::invalid_argument("--start needs X Y THETA_DEG");
+    trajectory = metrics::integrate_odometry(
+        metrics::pose_from_xytheta(args.start[0], args.start[1], args.start[2] * M_PI / 180.0),
+        metrics::read_odometry_steps(args.in));
+  } else {
+    trajectory = metrics::read_trajectory(args.in, from);
+  }
+  if (!args.stamps.empty()) {
+    std::vector<double> stamps =
+        metrics::read_stamps_file(args.stamps, metrics::seconds_per_stamp_unit(args.stamps_unit));
+    if (stamps.size() != trajectory.size())
+      metrics::throw_input_error(args.stamps, 0,
+                                 std::to_string(stamps.size()) + " stamps for " +
+                                     std::to_string(trajectory.size()) + " poses of " + args.in);
+    trajectory.stamps_s = std::move(stamps);
+  }
+  if (to == TrajectoryFormat::kTum && trajectory.stamps_s.empty())
+    throw std::invalid_argument(args.in + " has no stamps; TUM needs them (pass --stamps F)");
+  metrics::write_trajectory(args.out, trajectory, to);
+  std::cout << "rall convert: " << trajectory.size() << " poses, " << metrics::format_name(from)
+            << " -> " << metrics::format_name(to) << ": " << args.out << "\n";
+  return 0;
+}
+
+}  // namespace rall::tools
