@@ -58,6 +58,7 @@ add_executable(rall
   commands/demo.cpp
   commands/embed.cpp
   commands/evaluate.cpp
+  commands/evaluate_plots.cpp
   commands/convert.cpp
   commands/radar_to_cart.cpp
   commands/summary.cpp

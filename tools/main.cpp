@@ -39,6 +39,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   evaluate->add_option("--lengths", ev.lengths, "KITTI segment lengths in metres")->delimiter(',');
   evaluate->add_flag("--strict", ev.strict, "Different lengths of GT and estimate are an error");
+  evaluate->add_option("--plot", ev.plot_dir,
+                       "Write the trajectory coloured by error, error against distance and KITTI "
+                       "drift against segment length (PNG + CSV) into this folder");
+  evaluate->add_option("--map", ev.map, "map.json: draw the trajectory plot over this map")
+      ->check(CLI::ExistingFile);
   evaluate
       ->add_option("--gt-stamps", ev.gt_stamps, "Stamps of the GT poses (first number per line)")
       ->check(CLI::ExistingFile);

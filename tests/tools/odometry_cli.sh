@@ -19,3 +19,14 @@ head -1 "$work/odom.tum" | grep -q '^1547131046\.35'
 awk 'NR > 1 && $1 <= last { print "stamps must increase"; exit 1 } { last = $1 }' "$work/odom.tum"
 awk '{ if ($1 < 1.5 || $1 > 2.6) { print "step " NR " forward " $1 " m"; bad = 1 } } END { exit bad }' "$work/odom.txt"
 grep -q '"radar_source": "real"' "$work/report.json"
+
+# rall evaluate --plot on the CFEAR Oxford fixture: the three pictures and their CSVs, one row
+# per pose and per KITTI segment length (100-800 m).
+cfear="$data/cfear-eval-sample/oxford-job2"
+"$rall" evaluate --gt "$cfear/gt.txt" --est "$cfear/est.txt" --format kitti --align se3 \
+  --plot "$work/plots" > /dev/null
+for f in trajectory_error error_vs_distance kitti_drift; do
+  test -s "$work/plots/$f.png" && test -s "$work/plots/$f.csv" || { echo "missing plot $f"; exit 1; }
+done
+test "$(($(wc -l < "$work/plots/trajectory_error.csv") - 1))" -eq "$(wc -l < "$cfear/gt.txt")"
+test "$(($(wc -l < "$work/plots/kitti_drift.csv") - 1))" -eq 8

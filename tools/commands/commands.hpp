@@ -11,6 +11,7 @@ namespace rall::tools {
 
 struct EvaluateArgs {
   std::string gt, est, format, gt_format, cov, align = "none", rpg_align = "sim3", out;
+  std::string plot_dir, map;          // --plot DIR, --map MAP.json (the plots' background)
   std::string gt_stamps, est_stamps;  // stamps for formats without them (first column per line)
   std::string stamps_unit = "s";      // of the stamps files: s | ms | us | ns
   double t_max_diff_s = 0.125, t_offset_s = 0.0;

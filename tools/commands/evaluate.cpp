@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "evaluate_plots.hpp"
 #include "rall/metrics/association.hpp"
 #include "rall/metrics/input_error.hpp"
 #include "rall/metrics/report.hpp"
@@ -124,6 +125,10 @@ int run_evaluate(const EvaluateArgs& args) {
   report["association"] = association;
   report["provenance"] = make_provenance(inputs, "none");
   print_summary(std::cout, report);
+  if (!args.plot_dir.empty())
+    for (const auto& file :
+         write_evaluation_plots(args.plot_dir, gt, est, options.ate_align, report, args.map))
+      std::cout << "plot: " << file.string() << "\n";
   if (!args.out.empty()) {
     metrics::write_text_atomically(args.out, report.dump(2) + "\n");
     std::cout << "report: " << args.out << "\n";
