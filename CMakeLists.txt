@@ -41,3 +41,16 @@ if(RALL_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# cmake --install build --prefix P: the binaries, and what rall reads at run time (the default
+# models and the paper's values) under P/share/rall, where tools/lib data_home finds them.
+install(TARGETS rall RUNTIME DESTINATION bin)
+if(RALL_BUILD_BENCH)
+  install(TARGETS rall_bench RUNTIME DESTINATION bin)
+endif()
+install(FILES results/paper_values.json DESTINATION share/rall/results)
+foreach(model quick-l12 quick-l12-l3)
+  install(FILES results/models/${model}/model.safetensors results/models/${model}/training.json
+                results/models/${model}/config.json
+          DESTINATION share/rall/results/models/${model})
+endforeach()

@@ -25,6 +25,7 @@ add_library(rall_tools_lib STATIC
   lib/src/pooled_tracking.cpp
   lib/src/picture_file.cpp
   lib/src/json_file.cpp
+  lib/src/data_home.cpp
 )
 target_include_directories(rall_tools_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib/include)
 
@@ -41,7 +42,8 @@ target_link_libraries(rall_tools_lib PRIVATE rall_build_info)
 target_link_libraries(rall_tools_lib
   PUBLIC rall_metrics rall_datasets rall_core nlohmann_json::nlohmann_json
   PRIVATE ${OpenCV_LIBS} OpenSSL::Crypto rall_warnings)
-target_compile_definitions(rall_tools_lib PRIVATE RALL_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(rall_tools_lib PRIVATE RALL_VERSION="${PROJECT_VERSION}"
+                                                  RALL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 add_executable(rall
   main.cpp
@@ -72,4 +74,3 @@ add_executable(rall
 )
 target_include_directories(rall PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rall PRIVATE rall_tools_lib rall_datasets rall_core_nn CLI11::CLI11 rall_warnings)
-target_compile_definitions(rall PRIVATE RALL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -7,6 +7,7 @@
 #include "commands/commands.hpp"
 #include "rall/core/allocator_tuning.hpp"
 #include "rall/metrics/input_error.hpp"
+#include "rall/tools/data_home.hpp"
 #include "rall/tools/provenance.hpp"
 #include "rall/tools/tracking_table.hpp"
 
@@ -238,10 +239,9 @@ int main(int argc, char** argv) {
     if (*convert) return run_convert(cv);
     if (*table_ro) return run_table_ro(ro);
     if (*table_tracking)
-      return run_table_tracking(tracking_runs, tracking_out,
-                                tracking_paper.empty()
-                                    ? fs::path(RALL_SOURCE_DIR) / "results" / "paper_values.json"
-                                    : fs::path(tracking_paper));
+      return run_table_tracking(
+          tracking_runs, tracking_out,
+          tracking_paper.empty() ? results_file("paper_values.json") : fs::path(tracking_paper));
     if (*table_real) return run_table_real(tr);
     if (*check) return run_check(ck);
     if (*embed) return run_embed(em);

@@ -68,3 +68,10 @@ add_test(NAME cli_conventions
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_conventions.sh $<TARGET_FILE:rall>
                  ${CMAKE_BINARY_DIR}/cli_conventions)
 set_tests_properties(cli_conventions PROPERTIES TIMEOUT 120)
+
+# cmake --install to a temporary prefix; the installed rall evaluates and runs the demo from
+# another folder, with its installed model.
+add_test(NAME install_prefix
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_BINARY_DIR}/install_test)
+set_tests_properties(install_prefix PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)

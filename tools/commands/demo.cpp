@@ -23,13 +23,10 @@
 #include "rall/datasets/world_generator.hpp"
 #include "rall/metrics/report.hpp"
 #include "rall/metrics/trajectory_io.hpp"
+#include "rall/tools/data_home.hpp"
 #include "rall/tools/map_overlay.hpp"
 #include "rall/tools/provenance.hpp"
 #include "summary.hpp"
-
-#ifndef RALL_SOURCE_DIR
-#define RALL_SOURCE_DIR "."
-#endif
 
 namespace rall::tools {
 
@@ -39,7 +36,7 @@ namespace {
 
 // The committed quick model: stage l3's when present, else stage l12's.
 fs::path default_weights() {
-  const fs::path models = fs::path(RALL_SOURCE_DIR) / "results" / "models";
+  const fs::path models = results_file("models");
   for (const char* run : {"quick-l12-l3", "quick-l12"})
     if (fs::exists(models / run / "model.safetensors")) return models / run / "model.safetensors";
   throw std::runtime_error("rall demo: no committed model under " + models.string() +

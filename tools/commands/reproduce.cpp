@@ -1,6 +1,7 @@
 // `rall reproduce plan | tables | slurm`: thin wrappers over tools/lib's plan, merge and Slurm
 // writers.
 #include "commands/reproduce.hpp"
+#include "rall/tools/data_home.hpp"
 
 #include <filesystem>
 #include <iostream>
@@ -8,10 +9,6 @@
 #include <thread>
 
 #include "rall/tools/reproduce_tables.hpp"
-
-#ifndef RALL_SOURCE_DIR
-#define RALL_SOURCE_DIR "."
-#endif
 
 namespace rall::tools {
 
@@ -22,8 +19,7 @@ int run_reproduce_plan(const ReproducePlanArgs& args) {
   o.profile = reproduce_profile_from_name(args.profile);
   o.data = fs::absolute(args.data).lexically_normal();
   o.runs = fs::absolute(args.out).lexically_normal();
-  o.models = args.models.empty() ? fs::path(RALL_SOURCE_DIR) / "results" / "models"
-                                 : fs::path(args.models);
+  o.models = args.models.empty() ? results_file("models") : fs::path(args.models);
   o.rall = args.rall.empty() ? fs::canonical("/proc/self/exe").string() : args.rall;
   o.odometry = args.odometry;
   o.threads = args.threads;
@@ -54,9 +50,8 @@ int run_reproduce_plan(const ReproducePlanArgs& args) {
 }
 
 int run_reproduce_tables(const ReproduceTablesArgs& args) {
-  const fs::path paper = args.paper.empty()
-                             ? fs::path(RALL_SOURCE_DIR) / "results" / "paper_values.json"
-                             : fs::path(args.paper);
+  const fs::path paper =
+      args.paper.empty() ? results_file("paper_values.json") : fs::path(args.paper);
   const ReproduceTablesSummary s = reproduce_tables(args.runs, args.out, paper, !args.no_plots);
   std::cout << "rall reproduce tables: " << s.finished << " of " << s.planned << " runs finished; "
             << s.tables.size() << " tables -> " << args.out << "\n";

@@ -5,12 +5,9 @@
 #include "commands.hpp"
 #include "rall/metrics/input_error.hpp"
 #include "rall/metrics/trajectory_io.hpp"
+#include "rall/tools/data_home.hpp"
 #include "rall/tools/provenance.hpp"
 #include "rall/tools/ro_table.hpp"
-
-#ifndef RALL_SOURCE_DIR
-#define RALL_SOURCE_DIR "."
-#endif
 
 namespace rall::tools {
 
@@ -19,9 +16,7 @@ namespace fs = std::filesystem;
 namespace {
 
 nlohmann::json load_paper_values(const std::string& requested, std::vector<fs::path>& inputs) {
-  const fs::path path = requested.empty()
-                            ? fs::path(RALL_SOURCE_DIR) / "results" / "paper_values.json"
-                            : fs::path(requested);
+  const fs::path path = requested.empty() ? results_file("paper_values.json") : fs::path(requested);
   if (!fs::exists(path)) {
     if (!requested.empty()) throw std::runtime_error("paper values not found: " + path.string());
     std::cerr << "rall table ro: no paper_values.json at " << path
