@@ -25,6 +25,10 @@ target_link_libraries(rall_core
   PUBLIC Eigen3::Eigen ${OpenCV_LIBS} nlohmann_json::nlohmann_json
   PRIVATE rall_warnings)
 
+if(RALL_FUZZ)
+  return()  # the fuzz build (tests/fuzz) takes the torch-free libraries only
+endif()
+
 # rall_core_nn: the LibTorch part of the engine (networks, weights). Its headers include
 # <torch/torch.h>; a precompiled header keeps the 2-core build bearable.
 add_library(rall_core_nn STATIC

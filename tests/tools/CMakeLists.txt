@@ -75,3 +75,10 @@ add_test(NAME install_prefix
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install.sh ${CMAKE_BINARY_DIR}
                  ${CMAKE_BINARY_DIR}/install_test)
 set_tests_properties(install_prefix PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+
+# The libFuzzer targets (tests/fuzz), built with clang + ASan + UBSan in their own folder and run
+# for a few seconds each from the real fixtures' seeds: any crash or sanitizer report fails.
+add_test(NAME fuzz_smoke
+         COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/run_fuzz.sh ${CMAKE_BINARY_DIR}/fuzz_smoke 10s
+                 ${RALL_SHARED_DATA_DIR})
+set_tests_properties(fuzz_smoke PROPERTIES TIMEOUT 1500)

@@ -1,0 +1,26 @@
+// Writes small seed PNGs for fuzz_radar_png: 8-bit gray (the fast path), a RobotCar-shaped
+// scan of few bins, 16-bit gray and colour (the OpenCV path). Usage: fuzz_make_seeds DIR.
+#include <filesystem>
+#include <iostream>
+
+#include <opencv2/core.hpp>
+
+#include "rall/datasets/png_file.hpp"
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::cerr << "usage: fuzz_make_seeds DIR\n";
+    return 2;
+  }
+  const std::filesystem::path dir = argv[1];
+  std::filesystem::create_directories(dir);
+  cv::RNG rng(1);
+  cv::Mat gray(9, 23, CV_8UC1), scan(4, 11 + 8, CV_8UC1), gray16(5, 7, CV_16UC1),
+      colour(4, 6, CV_8UC3);
+  for (cv::Mat* m : {&gray, &scan, &gray16, &colour}) rng.fill(*m, cv::RNG::UNIFORM, 0, 255);
+  rall::datasets::write_png_atomically(dir / "gray8.png", gray);
+  rall::datasets::write_png_atomically(dir / "scan.png", scan);
+  rall::datasets::write_png_atomically(dir / "gray16.png", gray16);
+  rall::datasets::write_png_atomically(dir / "colour.png", colour);
+  return 0;
+}
