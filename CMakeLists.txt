@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(RALL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RALL_BUILD_BENCH "Build the Google Benchmark binary" ON)
+option(RALL_BUILD_PYTHON "Build the rall_metrics Python module (pybind11)" ON)
 
 option(RALL_FUZZ "Build only the torch-free libraries and the libFuzzer targets (clang)" OFF)
 
@@ -44,6 +45,9 @@ set(RALL_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Refere
 get_filename_component(RALL_SHARED_DATA_DIR "${RALL_SHARED_DATA_DIR}" ABSOLUTE)
 
 add_subdirectory(metrics)
+if(RALL_BUILD_PYTHON)
+  add_subdirectory(metrics/python)
+endif()
 add_subdirectory(core)
 add_subdirectory(datasets)
 add_subdirectory(tools)
@@ -62,6 +66,9 @@ endif()
 install(TARGETS rall RUNTIME DESTINATION bin)
 if(RALL_BUILD_BENCH)
   install(TARGETS rall_bench RUNTIME DESTINATION bin)
+endif()
+if(RALL_BUILD_PYTHON)
+  install(TARGETS rall_metrics_python LIBRARY DESTINATION lib/rall/python)  # PYTHONPATH
 endif()
 install(FILES results/paper_values.json DESTINATION share/rall/results)
 foreach(model quick-l12 quick-l12-l3)

@@ -16,6 +16,8 @@ add_library(rall_metrics STATIC
   src/trajectory_io.cpp
 )
 target_include_directories(rall_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# Linked into the Python module (a shared object) as well as the executables.
+set_target_properties(rall_metrics PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(rall_metrics PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
                                    PRIVATE rall_warnings)
 # GCC 12 reports a false -Wstringop-overread inside Eigen's 2-D Umeyama (a vectorised copy of a

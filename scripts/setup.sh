@@ -10,6 +10,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev libcli11-dev libssl-dev
   libdeflate-dev
   clang libclang-rt-14-dev
+  pybind11-dev python3-dev python3-numpy
   parallel
 )
 

@@ -9,6 +9,7 @@ cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
 rall="$work/prefix/bin/rall"
 test -x "$rall"
 test -s "$work/prefix/share/rall/results/models/quick-l12-l3/model.safetensors"
+ls "$work/prefix"/lib/rall/python/rall_metrics*.so > /dev/null
 cd "$work/elsewhere"
 "$rall" --version | grep -q '^rall '
 printf '0 0 0\n1 0 0\n2 0.1 0\n' > gt.txt
