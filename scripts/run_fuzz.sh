@@ -5,7 +5,8 @@
 # e.g. `scripts/run_fuzz.sh out/fuzz 1000000` (the issue's bar) or `... out/fuzz 10s` (CI).
 # Writes OUT/fuzz_stats.json (executions, coverage, features, corpus size, findings per
 # target); a crash, leak, timeout or sanitizer report is saved under OUT/artifacts and makes
-# the script exit 1. The build folder is OUT/build (kept between runs).
+# the script exit 1. The build folder is OUT/build (kept between runs). RALL_FUZZ_TARGETS
+# (e.g. "trajectory json_files") runs only those.
 set -euo pipefail
 out="${1:?OUT}"; budget="${2:-10s}"; data="${3:-$(dirname "$0")/../../shared/data}"
 src="$(cd "$(dirname "$0")/.." && pwd)"
@@ -34,6 +35,10 @@ cp "$src"/results/paper/short/runs/sequences/oxford-sim-02/map.json "$corpus/jso
 cp "$src"/results/models/quick-l12/config.json "$corpus/json_files/model_config.json"
 head -c 4096 "$src"/results/models/quick-l12/model.safetensors > "$corpus/tensor_files/head.safetensors"
 head -c 600 "$data/rall-official/golden/mask.npy" > "$corpus/tensor_files/mask_head.npy"
+# Inputs of fixed findings are replayed first (tests/fuzz/regressions/<target>/).
+for d in "$src"/tests/fuzz/regressions/*/; do
+  [ -d "$d" ] && cp "$d"* "$corpus/$(basename "$d")/"
+done
 
 case "$budget" in
   *s) limit=(-max_total_time="${budget%s}") ;;
@@ -47,7 +52,7 @@ export ASAN_OPTIONS="${ASAN_OPTIONS:-quarantine_size_mb=8:malloc_context_size=2}
 status=0
 echo "{" > "$out/fuzz_stats.json.tmp"
 first=1
-for target in trajectory radar_png mulran_csv json_files tensor_files; do
+for target in ${RALL_FUZZ_TARGETS:-trajectory radar_png mulran_csv json_files tensor_files}; do
   log="$out/logs/$target.log"
   set +e
   (cd "$out" && "$bin/fuzz_$target" "${limit[@]}" -max_len=20000 -timeout=10 -rss_limit_mb=2048 \

@@ -1,6 +1,8 @@
 #include "rall/core/npy.hpp"
 
+#include <algorithm>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <stdexcept>
@@ -23,6 +25,12 @@ NpyArray read_npy(const std::filesystem::path& path) {
   in.read(reinterpret_cast<char*>(len_bytes), major == 1 ? 2 : 4);
   header_len = len_bytes[0] | (len_bytes[1] << 8) | (len_bytes[2] << 16) |
                (static_cast<uint32_t>(len_bytes[3]) << 24);
+  // Sizes come from the file: check them against its length before allocating anything.
+  const std::uintmax_t file_size = std::filesystem::file_size(path);
+  const std::uintmax_t prefix = 8 + (major == 1 ? 2 : 4);
+  if (!in || header_len > file_size - std::min(file_size, prefix))
+    throw std::invalid_argument(file + ": .npy header length " + std::to_string(header_len) +
+                                " exceeds the file's " + std::to_string(file_size) + " bytes");
   std::string header(header_len, '\0');
   in.read(header.data(), header_len);
   if (!in) throw std::invalid_argument(file + ": truncated .npy header");
@@ -42,8 +50,14 @@ NpyArray read_npy(const std::filesystem::path& path) {
   const std::regex number("\\d+");
   for (std::sregex_iterator it(dims.begin(), dims.end(), number), end; it != end; ++it)
     array.shape.push_back(std::stoll(it->str()));
+  const std::uintmax_t available = (file_size - prefix - header_len) / 4;
   int64_t count = 1;
-  for (int64_t d : array.shape) count *= d;
+  for (int64_t d : array.shape) {
+    if (d != 0 && static_cast<std::uintmax_t>(count) > available / static_cast<std::uintmax_t>(d))
+      throw std::invalid_argument(file + ": shape (" + dims + ") needs more floats than the " +
+                                  std::to_string(available) + " the file holds");
+    count *= d;
+  }
   array.data.resize(static_cast<std::size_t>(count));
   in.read(reinterpret_cast<char*>(array.data.data()), count * 4);
   if (in.gcount() != count * 4) {

@@ -91,3 +91,26 @@ TEST(Npy, RoundTripAndValidation) {
   a.data.pop_back();
   EXPECT_THROW(write_npy(path, a), std::invalid_argument);
 }
+
+// Found by fuzz_tensor_files: sizes declared in a header are checked against the file before
+// anything is allocated (a 4 GB header length, a shape of 10^12 floats).
+TEST(Npy, DeclaredSizesBeyondTheFileAreRefusedBeforeAllocating) {
+  const std::string v2 = std::string("\x93NUMPY\x02\x00", 8) + std::string("\xff\xff\xff\x7f", 4);
+  std::ofstream(temp("long_header.npy"), std::ios::binary) << v2 << "{'descr': '<f4'}";
+  EXPECT_THROW(read_npy(temp("long_header.npy")), std::invalid_argument);
+  std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (1000000, 1000000), }";
+  header.resize(118, ' ');
+  header += '\n';
+  std::ofstream(temp("big_shape.npy"), std::ios::binary)
+      << std::string("\x93NUMPY\x01\x00", 8) << static_cast<char>(header.size() & 0xff)
+      << static_cast<char>(header.size() >> 8) << header << std::string(16, '\0');
+  try {
+    read_npy(temp("big_shape.npy"));
+    ADD_FAILURE() << "a shape of 10^12 floats in a 150-byte file was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("needs more floats"), std::string::npos) << e.what();
+  }
+  const std::string found = std::string(RALL_SOURCE_DIR) +
+                            "/tests/fuzz/regressions/tensor_files/npy-header-length-oom.bin";
+  EXPECT_THROW(read_npy(found), std::invalid_argument);
+}
