@@ -68,11 +68,13 @@ PYBIND11_MODULE(rall_metrics, m) {
       "read_trajectory",
       [](const std::string& path, const std::string& format) {
         const Trajectory t = read_trajectory(path, parse_trajectory_format(format));
-        py::array_t<double> poses({static_cast<py::ssize_t>(t.size()), py::ssize_t{4}, py::ssize_t{4}});
+        py::array_t<double> poses(
+            {static_cast<py::ssize_t>(t.size()), py::ssize_t{4}, py::ssize_t{4}});
         auto p = poses.mutable_unchecked<3>();
         for (std::size_t i = 0; i < t.size(); ++i)
           for (int r = 0; r < 4; ++r)
-            for (int c = 0; c < 4; ++c) p(static_cast<py::ssize_t>(i), r, c) = t.poses[i].matrix()(r, c);
+            for (int c = 0; c < 4; ++c)
+              p(static_cast<py::ssize_t>(i), r, c) = t.poses[i].matrix()(r, c);
         py::object stamps = py::none();
         if (!t.stamps_s.empty()) stamps = py::array_t<double>(t.stamps_s.size(), t.stamps_s.data());
         return py::make_tuple(poses, stamps);
@@ -108,7 +110,8 @@ PYBIND11_MODULE(rall_metrics, m) {
         o.rpe = {rpe_delta, parse_rpe_unit(rpe_unit), all_pairs};
         std::optional<std::vector<Cov3>> c;
         if (cov) c = to_covariances(*cov);
-        return to_python(evaluate_trajectory(to_trajectory(gt, "gt"), to_trajectory(est, "est"), c, o));
+        return to_python(
+            evaluate_trajectory(to_trajectory(gt, "gt"), to_trajectory(est, "est"), c, o));
       },
       py::arg("gt"), py::arg("est"), py::arg("cov") = py::none(), py::arg("align") = "none",
       py::arg("rpg_align") = "sim3", py::arg("lengths") = py::none(), py::arg("rpe_delta") = 1.0,
@@ -125,8 +128,9 @@ PYBIND11_MODULE(rall_metrics, m) {
   m.def(
       "kitti_drift",
       [](const Array& gt, const Array& est, std::optional<std::vector<int>> lengths) {
-        return to_python(to_json(compute_kitti_drift(to_trajectory(gt, "gt"), to_trajectory(est, "est"),
-                                                     lengths ? *lengths : kitti_default_lengths())));
+        return to_python(
+            to_json(compute_kitti_drift(to_trajectory(gt, "gt"), to_trajectory(est, "est"),
+                                        lengths ? *lengths : kitti_default_lengths())));
       },
       py::arg("gt"), py::arg("est"), py::arg("lengths") = py::none());
   m.def(
@@ -134,7 +138,8 @@ PYBIND11_MODULE(rall_metrics, m) {
       [](const Array& gt, const Array& est, const std::string& align) {
         RpgOptions o;
         o.align = parse_alignment(align);
-        return to_python(to_json(compute_rpg_relative(to_trajectory(gt, "gt"), to_trajectory(est, "est"), o)));
+        return to_python(
+            to_json(compute_rpg_relative(to_trajectory(gt, "gt"), to_trajectory(est, "est"), o)));
       },
       py::arg("gt"), py::arg("est"), py::arg("align") = "sim3");
   m.def(
