@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 
 namespace rall::core {
 namespace {
@@ -90,6 +91,14 @@ void Progress::finish() {
   if (mode_ == ProgressMode::kLog && !logged_last_) std::fprintf(stderr, "%s\n", pending_.c_str());
   live_line_open_ = false;
   logged_last_ = true;
+}
+
+std::function<void(int, int)> progress_callback(const std::string& label, ProgressMode mode) {
+  auto progress = std::make_shared<Progress>(label, mode);
+  return [progress](int done, int total) {
+    progress->update(done, total);
+    if (done == total) progress->finish();
+  };
 }
 
 }  // namespace rall::core

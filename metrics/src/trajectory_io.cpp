@@ -250,4 +250,14 @@ std::vector<double> read_stamps_file(const std::filesystem::path& path, double s
   return stamps;
 }
 
+void attach_stamps(Trajectory& trajectory, const std::filesystem::path& path,
+                   double seconds_per_unit) {
+  std::vector<double> stamps = read_stamps_file(path, seconds_per_unit);
+  if (stamps.size() != trajectory.size())
+    throw_input_error(path.string(), 0,
+                      std::to_string(stamps.size()) + " stamps for " +
+                          std::to_string(trajectory.size()) + " poses");
+  trajectory.stamps_s = std::move(stamps);
+}
+
 }  // namespace rall::metrics

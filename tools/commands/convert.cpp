@@ -2,7 +2,6 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "rall/metrics/input_error.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 
 namespace rall::tools {
@@ -21,15 +20,9 @@ int run_convert(const ConvertArgs& args) {
   } else {
     trajectory = metrics::read_trajectory(args.in, from);
   }
-  if (!args.stamps.empty()) {
-    std::vector<double> stamps =
-        metrics::read_stamps_file(args.stamps, metrics::seconds_per_stamp_unit(args.stamps_unit));
-    if (stamps.size() != trajectory.size())
-      metrics::throw_input_error(args.stamps, 0,
-                                 std::to_string(stamps.size()) + " stamps for " +
-                                     std::to_string(trajectory.size()) + " poses of " + args.in);
-    trajectory.stamps_s = std::move(stamps);
-  }
+  if (!args.stamps.empty())
+    metrics::attach_stamps(trajectory, args.stamps,
+                           metrics::seconds_per_stamp_unit(args.stamps_unit));
   if (to == TrajectoryFormat::kTum && trajectory.stamps_s.empty())
     throw std::invalid_argument(args.in + " has no stamps; TUM needs them (pass --stamps F)");
   metrics::write_trajectory(args.out, trajectory, to);

@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <memory>
 
 #include <opencv2/imgproc.hpp>
 
@@ -95,12 +94,8 @@ int run_demo(const DemoArgs& args) {
   request.end = static_cast<int>(world.gt.size());
   request.seed = args.seed;
   request.threads = args.threads;
-  auto progress = std::make_shared<core::Progress>("simulating CTS350-X radar: frame",
-                                                   core::progress_mode(args.quiet));
-  request.progress = [progress](int done, int total) {
-    progress->update(done, total);
-    if (done == total) progress->finish();
-  };
+  request.progress =
+      core::progress_callback("simulating CTS350-X radar: frame", core::progress_mode(args.quiet));
   datasets::write_simulated_sequence(request, out / "sequence");
 
   // From here on only what a user of a real download would have: the sequence folder.

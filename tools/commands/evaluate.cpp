@@ -1,7 +1,5 @@
 #include <cstdio>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "commands.hpp"
 #include "evaluate_plots.hpp"
@@ -21,15 +19,6 @@ using metrics::TrajectoryFormat;
 TrajectoryFormat resolve_format(const std::string& requested, const std::string& path) {
   return requested.empty() ? metrics::detect_trajectory_format(path)
                            : metrics::parse_trajectory_format(requested);
-}
-
-void attach_stamps(metrics::Trajectory& trajectory, const std::string& path, double scale) {
-  std::vector<double> stamps = metrics::read_stamps_file(path, scale);
-  if (stamps.size() != trajectory.size())
-    metrics::throw_input_error(path, 0,
-                               std::to_string(stamps.size()) + " stamps for " +
-                                   std::to_string(trajectory.size()) + " poses");
-  trajectory.stamps_s = std::move(stamps);
 }
 
 // By timestamp when both sides have stamps (keeping only the pairs, in place), else by index.
@@ -84,8 +73,8 @@ int run_evaluate(const EvaluateArgs& args) {
           : metrics::read_trajectory(args.est, est_format);
 
   const double scale = metrics::seconds_per_stamp_unit(args.stamps_unit);
-  if (!args.gt_stamps.empty()) attach_stamps(gt, args.gt_stamps, scale);
-  if (!args.est_stamps.empty()) attach_stamps(est, args.est_stamps, scale);
+  if (!args.gt_stamps.empty()) metrics::attach_stamps(gt, args.gt_stamps, scale);
+  if (!args.est_stamps.empty()) metrics::attach_stamps(est, args.est_stamps, scale);
   std::optional<std::vector<metrics::Cov3>> covariances;
   std::vector<std::filesystem::path> inputs = {args.gt, args.est};
   if (!args.cov.empty()) {

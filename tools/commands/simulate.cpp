@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
-#include <memory>
 
 #include "commands/commands.hpp"
 #include "rall/core/map_info.hpp"
@@ -52,20 +51,11 @@ datasets::RadarSensor sensor_by_name(const std::string& name) {
   throw std::invalid_argument("unknown sensor '" + name + "' (expected cts350x or cir204h)");
 }
 
-// Frames done, rate and time left (core/progress: a live line, log lines or nothing).
-std::function<void(int, int)> progress_of(const std::string& label, bool quiet) {
-  auto progress = std::make_shared<core::Progress>(label, core::progress_mode(quiet));
-  return [progress](int done, int total) {
-    progress->update(done, total);
-    if (done == total) progress->finish();
-  };
-}
-
 int simulate(datasets::SimulationRequest request, const fs::path& out, bool quiet) {
   std::cout << "rall simulate: " << request.name << ", " << request.sensor.name << " in the "
             << request.layout << " layout, frames " << request.first << ":" << request.end << " of "
             << request.route.size() << ", seed " << request.seed << " -> " << out.string() << "\n";
-  request.progress = progress_of("simulate: frame", quiet);
+  request.progress = core::progress_callback("simulate: frame", core::progress_mode(quiet));
   const auto summary = datasets::write_simulated_sequence(request, out);
   std::cout << "rendered " << summary.rendered << " frames, kept " << summary.kept
             << " already written; " << (out / "sequence.json").string() << "\n";

@@ -3,6 +3,7 @@
 // lines (one every `log_every_s` seconds, and the last) when stderr is redirected, nothing
 // with --quiet. One convention for every long command (tools/README.md, "Progress").
 #include <chrono>
+#include <functional>
 #include <string>
 
 namespace rall::core {
@@ -47,5 +48,9 @@ class Progress {
   bool logged_last_ = true;
   std::string pending_;
 };
+
+// A (done, total) callback over one shared Progress that finishes it at done == total: the
+// shape of datasets::SimulationRequest::progress.
+std::function<void(int, int)> progress_callback(const std::string& label, ProgressMode mode);
 
 }  // namespace rall::core

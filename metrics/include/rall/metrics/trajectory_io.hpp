@@ -37,6 +37,9 @@ double seconds_per_stamp_unit(const std::string& unit);
 // One stamp per non-empty, non-comment line: its first number times `seconds_per_unit` (a
 // RobotCar radar.timestamps file in us, a list of stamps, a TUM file). Errors name file and line.
 std::vector<double> read_stamps_file(const std::filesystem::path& path, double seconds_per_unit);
+// Sets trajectory.stamps_s from a stamps file, which must hold one stamp per pose.
+void attach_stamps(Trajectory& trajectory, const std::filesystem::path& path,
+                   double seconds_per_unit);
 
 // Dead reckoning as the release's filter does it: x' = x + R(theta) [dx dy], theta' = theta +
 // dtheta. Returns steps.size() + 1 poses starting at `start`.
