@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 
+#include "particle_fixtures.hpp"
 #include "rall/core/filter/particle_filter.hpp"
 #include "rall/core/pose2.hpp"
 
@@ -17,35 +18,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-using OffsetFunction = std::function<double(const Pose2&)>;
-
-double node(int i, int steps, double range) {
-  return -range + 2.0 * range * i / (steps - 1);
-}
-
-// A volume at `at` whose value at each grid offset d is f(d).
-OffsetVolume make_volume(const Pose2& at, int steps, double range_m, double range_rad,
-                         const OffsetFunction& f) {
-  OffsetVolume v;
-  v.at = at;
-  v.steps = steps;
-  v.range_m = range_m;
-  v.range_rad = range_rad;
-  for (int ix = 0; ix < steps; ++ix) {
-    for (int iy = 0; iy < steps; ++iy) {
-      for (int it = 0; it < steps; ++it) {
-        const Pose2 d{node(ix, steps, range_m), node(iy, steps, range_m),
-                      node(it, steps, range_rad)};
-        v.probability.push_back(static_cast<float>(f(d)));
-      }
-    }
-  }
-  return v;
-}
-
-OffsetVolume uniform_volume(const Pose2& at) {
-  return make_volume(at, 5, 4.0, 0.1, [](const Pose2&) { return 1.0; });
-}
+using namespace rall::core::test;
 
 // Aggressive enough that a test's update never resamples.
 ParticleFilterParams never_resample(int particles) {
@@ -53,10 +26,6 @@ ParticleFilterParams never_resample(int particles) {
   p.particles = particles;
   p.resample_ess_fraction = 1e-9;
   return p;
-}
-
-Eigen::Matrix3d diagonal(double sx, double sy, double st) {
-  return Eigen::Vector3d(sx * sx, sy * sy, st * st).asDiagonal();
 }
 
 TEST(ParticleFilter, InitializeMatchesMeanAndCovariance) {
@@ -341,68 +310,6 @@ TEST(ParticleFilter, MeanOfHeadingsAcrossPiIsNearPi) {
   EXPECT_GT(negative, 1000);  // wrapped, not left above pi
   EXPECT_NEAR(wrap_angle(gaussian.mean().theta - kPi), 0.0, 0.01);
   EXPECT_NEAR(gaussian.covariance()(2, 2), 0.04, 0.004);
-}
-
-TEST(ParticleFilter, BadInputsThrow) {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  const auto with = [](auto change) {
-    ParticleFilterParams p;
-    change(p);
-    return p;
-  };
-  EXPECT_THROW(ParticleFilter(with([](auto& p) { p.particles = 0; })), std::invalid_argument);
-  EXPECT_THROW(ParticleFilter(with([](auto& p) { p.resample_ess_fraction = 0.0; })),
-               std::invalid_argument);
-  EXPECT_THROW(ParticleFilter(with([](auto& p) { p.resample_ess_fraction = 1.5; })),
-               std::invalid_argument);
-  EXPECT_THROW(ParticleFilter(with([](auto& p) { p.likelihood_floor = -1e-3; })),
-               std::invalid_argument);
-
-  ParticleFilter pf(ParticleFilterParams{});
-  EXPECT_THROW(pf.update(uniform_volume({})), std::logic_error);
-  EXPECT_THROW(pf.predict({}, Eigen::Matrix3d::Zero()), std::logic_error);
-  const Eigen::Matrix3d good = diagonal(1, 1, 0.1);
-  EXPECT_THROW(pf.initialize({nan, 0, 0}, good), std::invalid_argument);
-  Eigen::Matrix3d indefinite = good;
-  indefinite(0, 1) = indefinite(1, 0) = 2.0;
-  EXPECT_THROW(pf.initialize({}, indefinite), std::invalid_argument);
-  EXPECT_THROW(pf.initialize({}, Eigen::Matrix3d::Zero()), std::invalid_argument);
-  Eigen::Matrix3d asymmetric = good;
-  asymmetric(0, 1) = 0.5;
-  EXPECT_THROW(pf.initialize({}, asymmetric), std::invalid_argument);
-  Eigen::Matrix3d not_finite = good;
-  not_finite(2, 2) = nan;
-  EXPECT_THROW(pf.initialize({}, not_finite), std::invalid_argument);
-
-  pf.initialize({}, good);
-  EXPECT_THROW(pf.predict({0, nan, 0}, good), std::invalid_argument);
-  EXPECT_THROW(pf.predict({}, indefinite), std::invalid_argument);
-  EXPECT_THROW(pf.predict({}, -good), std::invalid_argument);
-
-  OffsetVolume v = uniform_volume({});
-  v.probability.pop_back();
-  EXPECT_THROW(pf.update(v), std::invalid_argument);
-  v = uniform_volume({});
-  v.probability[3] = -0.1f;
-  EXPECT_THROW(pf.update(v), std::invalid_argument);
-  v.probability[3] = std::numeric_limits<float>::quiet_NaN();
-  EXPECT_THROW(pf.update(v), std::invalid_argument);
-  v = uniform_volume({nan, 0, 0});
-  EXPECT_THROW(pf.update(v), std::invalid_argument);
-  v = uniform_volume({});
-  v.range_m = 0.0;
-  EXPECT_THROW(pf.update(v), std::invalid_argument);
-  v = make_volume({}, 5, 1.0, 0.1, [](const Pose2&) { return 0.0; });
-  EXPECT_THROW(pf.update(v), std::invalid_argument);
-  v.steps = 1;
-  v.probability = {1.0f};
-  EXPECT_THROW(pf.update(v), std::invalid_argument);
-
-  EXPECT_THROW(pf.set_particles({}, {}), std::invalid_argument);
-  EXPECT_THROW(pf.set_particles({{}}, {1.0, 1.0}), std::invalid_argument);
-  EXPECT_THROW(pf.set_particles({{}}, {0.0}), std::invalid_argument);
-  EXPECT_THROW(pf.set_particles({{}}, {-1.0}), std::invalid_argument);
-  EXPECT_THROW(pf.set_particles({{nan, 0, 0}}, {1.0}), std::invalid_argument);
 }
 
 }  // namespace
