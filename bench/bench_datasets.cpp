@@ -54,10 +54,10 @@ void BM_ReadRadarFrame(benchmark::State& state, RadarFormat format) {
     state.SkipWithError(("reference data not found: " + path.string()).c_str());
     return;
   }
-  const RadarSensor sensor = default_sensor(format);
+  const rall::core::RadarSensor sensor = default_sensor(format);
   PolarToCartesian converter(bench_grid());
   for (auto _ : state) {
-    const PolarScan scan = read_radar_scan(path, format, sensor);
+    const rall::core::PolarScan scan = read_radar_scan(path, format, sensor);
     benchmark::DoNotOptimize(converter.convert(scan));
   }
 }
@@ -97,8 +97,9 @@ void BM_PolarToCartesian(benchmark::State& state, Lookup lookup, rall::core::Sam
     state.SkipWithError("reference data not found: robotcar-sample");
     return;
   }
-  const PolarScan scan = read_radar_scan(robotcar_scan(), RadarFormat::kRobotCar, cts350x());
-  PolarScan shifted = scan;  // one encoder tick later (the last row wraps to 0)
+  const rall::core::PolarScan scan =
+      read_radar_scan(robotcar_scan(), RadarFormat::kRobotCar, rall::core::cts350x());
+  rall::core::PolarScan shifted = scan;  // one encoder tick later (the last row wraps to 0)
   for (double& a : shifted.azimuths_rad) a = std::fmod(a + 2.0 * M_PI / 5600, 2.0 * M_PI);
   PolarToCartesian converter(bench_grid(sampling));
   bool odd = false;

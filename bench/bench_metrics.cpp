@@ -4,8 +4,8 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "rall/datasets/world_generator.hpp"
 #include "rall/metrics/report.hpp"
+#include "rall/sim/world_generator.hpp"
 #include "rall/tools/ro_table.hpp"
 
 namespace {
@@ -24,9 +24,9 @@ struct ExampleRun {
 // A generated drive of about 9 000 poses (one Oxford sequence) with its drifting odometry.
 const ExampleRun& example() {
   static const ExampleRun run = [] {
-    rall::datasets::WorldParams params;
+    rall::sim::WorldParams params;
     params.frames = 9000;
-    const auto world = rall::datasets::generate_world(params);
+    const auto world = rall::sim::generate_world(params);
     ExampleRun r;
     rall::core::Pose2 pose = world.gt.front();
     for (std::size_t i = 0; i < world.gt.size(); ++i) {

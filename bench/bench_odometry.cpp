@@ -23,19 +23,15 @@ std::filesystem::path radar_dir() {
          "robotcar-sample/radar";
 }
 
-const std::vector<datasets::PolarScan>& scans() {
-  static const std::vector<datasets::PolarScan> loaded = [] {
-    std::vector<datasets::PolarScan> s;
+const std::vector<core::PolarScan>& scans() {
+  static const std::vector<core::PolarScan> loaded = [] {
+    std::vector<core::PolarScan> s;
     if (!std::filesystem::exists(radar_dir())) return s;
     for (const auto& f : datasets::list_robotcar_scans(radar_dir()))
       s.push_back(datasets::read_robotcar_scan(f.path));
     return s;
   }();
   return loaded;
-}
-
-core::RadarSweepView view(const datasets::PolarScan& s) {
-  return {&s.intensities, &s.azimuths_rad, s.range_res_m, s.azimuth_ccw};
 }
 
 bool have_data(benchmark::State& state) {
@@ -49,7 +45,7 @@ void BM_RadarFeatures(benchmark::State& state) {
   const core::RadarFeatureParams params;
   std::size_t i = 0, points = 0;
   for (auto _ : state) {
-    const auto f = core::extract_radar_features(view(scans()[i]), params);
+    const auto f = core::extract_radar_features(scans()[i], params);
     points += f.points.size();
     benchmark::DoNotOptimize(f.points.data());
     i = (i + 1) % scans().size();
@@ -64,7 +60,7 @@ void BM_IcpPair(benchmark::State& state) {
   if (!have_data(state)) return;
   const core::IcpParams params;
   std::vector<std::vector<Eigen::Vector2d>> points;
-  for (const auto& s : scans()) points.push_back(core::extract_radar_features(view(s)).points);
+  for (const auto& s : scans()) points.push_back(core::extract_radar_features(s).points);
   std::vector<core::Pose2> estimate(points.size() - 1);
   estimate[0] =
       core::align(core::IcpTarget(points[0], params), points[1], {2.0, 0.0, 0.0}).transform;
@@ -95,12 +91,12 @@ void BM_OdometryStep(benchmark::State& state, bool first_step) {
     if (next == 0 || next >= end) {
       state.PauseTiming();
       odometry.reset();
-      odometry.process(view(scans()[0]));
-      if (!first_step) odometry.process(view(scans()[1]));
+      odometry.process(scans()[0]);
+      if (!first_step) odometry.process(scans()[1]);
       next = first_step ? 1 : 2;
       state.ResumeTiming();
     }
-    benchmark::DoNotOptimize(odometry.process(view(scans()[next++])));
+    benchmark::DoNotOptimize(odometry.process(scans()[next++]));
   }
 }
 BENCHMARK_CAPTURE(BM_OdometryStep, steady, false)->Unit(benchmark::kMillisecond);

@@ -6,28 +6,29 @@
 
 #include "rall/datasets/mulran_radar.hpp"
 #include "rall/datasets/polar_to_cartesian.hpp"
-#include "rall/datasets/radar_simulator.hpp"
 #include "rall/datasets/robotcar_radar.hpp"
-#include "rall/datasets/world_generator.hpp"
+#include "rall/sim/radar_simulator.hpp"
+#include "rall/sim/world_generator.hpp"
 
 namespace {
 
 using namespace rall::datasets;
 
-const GeneratedWorld& demo_world() {
-  static const GeneratedWorld world = generate_world(WorldParams{});
+const rall::sim::GeneratedWorld& demo_world() {
+  static const rall::sim::GeneratedWorld world =
+      rall::sim::generate_world(rall::sim::WorldParams{});
   return world;
 }
 
-RadarSensor sensor_for(bool robotcar) {
-  return robotcar ? cts350x() : cir204h();
+rall::core::RadarSensor sensor_for(bool robotcar) {
+  return robotcar ? rall::core::cts350x() : rall::core::cir204h();
 }
 
 void BM_SimulateFrame(benchmark::State& state, bool robotcar) {
-  const GeneratedWorld& w = demo_world();
-  const RadarSimParams params;
-  const SimWorld world(w.map, w.info, w.gt, params, 1);
-  const RadarSimulator sim(world, sensor_for(robotcar), params, 1);
+  const rall::sim::GeneratedWorld& w = demo_world();
+  const rall::sim::RadarSimParams params;
+  const rall::sim::SimWorld world(w.map, w.info, w.gt, params, 1);
+  const rall::sim::RadarSimulator sim(world, sensor_for(robotcar), params, 1);
   int frame = 0;
   for (auto _ : state) {
     const int i = frame++ % static_cast<int>(w.gt.size());
@@ -35,29 +36,30 @@ void BM_SimulateFrame(benchmark::State& state, bool robotcar) {
   }
   state.SetLabel("ms per frame; one thread");
 }
-BENCHMARK_CAPTURE(BM_SimulateFrame, cts350x, true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_SimulateFrame, cir204h, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SimulateFrame, rall::core::cts350x, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SimulateFrame, rall::core::cir204h, false)->Unit(benchmark::kMillisecond);
 
 void BM_ReadSimulatedFrame(benchmark::State& state, bool robotcar) {
-  const GeneratedWorld& w = demo_world();
-  const RadarSimParams params;
-  const SimWorld world(w.map, w.info, w.gt, params, 1);
-  const RadarSimulator sim(world, sensor_for(robotcar), params, 1);
+  const rall::sim::GeneratedWorld& w = demo_world();
+  const rall::sim::RadarSimParams params;
+  const rall::sim::SimWorld world(w.map, w.info, w.gt, params, 1);
+  const rall::sim::RadarSimulator sim(world, sensor_for(robotcar), params, 1);
   const auto path = std::filesystem::temp_directory_path() /
                     (robotcar ? "rall_bench_sim_robotcar.png" : "rall_bench_sim_mulran.png");
-  const PolarScan scan = sim.render(10, w.gt[10], 2.5, 0);
+  const rall::core::PolarScan scan = sim.render(10, w.gt[10], 2.5, 0);
   if (robotcar)
     write_robotcar_scan(path, scan);
   else
     write_mulran_polar_png(path, scan);
   PolarToCartesian converter(CartesianGrid{512, 0.25, rall::core::Sampling::kBilinear, 0.0});
   for (auto _ : state) {
-    const PolarScan read = robotcar ? read_robotcar_scan(path) : read_mulran_polar_png(path);
+    const rall::core::PolarScan read =
+        robotcar ? read_robotcar_scan(path) : read_mulran_polar_png(path);
     benchmark::DoNotOptimize(converter.convert(read));
   }
   state.SetLabel("decode + polar to cartesian 512 px at 0.25 m");
 }
-BENCHMARK_CAPTURE(BM_ReadSimulatedFrame, cts350x, true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ReadSimulatedFrame, cir204h, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ReadSimulatedFrame, rall::core::cts350x, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ReadSimulatedFrame, rall::core::cir204h, false)->Unit(benchmark::kMillisecond);
 
 }  // namespace

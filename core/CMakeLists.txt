@@ -2,6 +2,8 @@
 add_library(rall_core STATIC
   src/allocator_tuning.cpp
   src/progress.cpp
+  src/png_write.cpp
+  src/radar/polar_scan.cpp
   src/pose2.cpp
   src/map_info.cpp
   src/map_json.cpp
@@ -17,12 +19,13 @@ add_library(rall_core STATIC
   src/odometry/icp.cpp
   src/odometry/radar_odometry.cpp
   src/odometry/radar_odometry_params.cpp
+  src/tracking/offset_volume.cpp
   src/filter/particle_filter.cpp
 )
 target_include_directories(rall_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(rall_core PUBLIC cxx_std_17)
 target_link_libraries(rall_core
-  PUBLIC Eigen3::Eigen ${OpenCV_LIBS} nlohmann_json::nlohmann_json
+  PUBLIC rall_base Eigen3::Eigen ${OpenCV_LIBS} nlohmann_json::nlohmann_json
   PRIVATE rall_warnings)
 
 if(RALL_FUZZ)
@@ -44,7 +47,7 @@ add_library(rall_core_nn STATIC
   src/nn/offset_distribution.cpp
   src/nn/rall_net.cpp
   src/nn/inference_net.cpp
-  src/nn/kalman_filter.cpp
+  src/filter/kalman_filter.cpp
   src/training/training_options.cpp
   src/training/training_samples.cpp
   src/training/checkpoint.cpp
@@ -52,10 +55,11 @@ add_library(rall_core_nn STATIC
   src/training/optimizer.cpp
   src/training/training_steps.cpp
   src/training/validation.cpp
-  src/tracking/kalman_tracker.cpp
+  src/filter/kalman_tracker.cpp
   src/tracking/measurement_model.cpp
   src/tracking/offset_search.cpp
   src/tracking/pose_tracker.cpp
+  src/tracking/track_sequence.cpp
 )
 target_include_directories(rall_core_nn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rall_core_nn PUBLIC rall_core ${TORCH_LIBRARIES} PRIVATE rall_warnings)

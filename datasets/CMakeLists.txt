@@ -1,7 +1,11 @@
-# rall_datasets: dataset and release adapters. Depends on core and metrics (for trajectory I/O).
+# rall_sim (datasets/sim/): the radar simulator and the procedural world. Depends on core and
+# metrics' trajectory I/O, never on the rest of datasets.
+add_subdirectory(sim)
+
+# rall_datasets: dataset and release adapters. Depends on core, metrics (for trajectory I/O) and
+# rall_sim (sequences render missing simulated frames on demand, and write simulated layouts).
 add_library(rall_datasets STATIC
   src/release_catalog.cpp
-  src/radar_scan.cpp
   src/png_file.cpp
   src/png_decode.cpp
   src/robotcar_radar.cpp
@@ -12,17 +16,7 @@ add_library(rall_datasets STATIC
   src/radar_file.cpp
   src/lidar_cloud_io.cpp
   src/lidar_map_builder.cpp
-  src/world_generator.cpp
-  src/world_params.cpp
-  src/world_layout.cpp
-  src/world_clutter.cpp
-  src/world_route.cpp
-  src/world_drive.cpp
-  src/world_render.cpp
   src/radar_texture_stats.cpp
-  src/sim_params.cpp
-  src/sim_world.cpp
-  src/radar_simulator.cpp
   src/radar_map_alignment.cpp
   src/pose_file.cpp
   src/sequence_json.cpp
@@ -39,5 +33,5 @@ target_include_directories(rall_datasets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
 find_library(LIBDEFLATE_LIBRARY deflate REQUIRED)
 find_path(LIBDEFLATE_INCLUDE_DIR libdeflate.h REQUIRED)
 target_include_directories(rall_datasets PRIVATE ${LIBDEFLATE_INCLUDE_DIR})
-target_link_libraries(rall_datasets PUBLIC rall_core rall_metrics PRIVATE rall_warnings
+target_link_libraries(rall_datasets PUBLIC rall_core rall_metrics rall_sim PRIVATE rall_warnings
                       ${LIBDEFLATE_LIBRARY})

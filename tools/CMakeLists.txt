@@ -5,7 +5,6 @@ add_library(rall_tools_lib STATIC
   lib/src/provenance.cpp
   lib/src/report_check.cpp
   lib/src/ro_table.cpp
-  lib/src/trajectory_plot.cpp
   lib/src/line_plot.cpp
   lib/src/sim_vs_real.cpp
   lib/src/real_samples.cpp
@@ -47,6 +46,9 @@ target_compile_definitions(rall_tools_lib PRIVATE RALL_VERSION="${PROJECT_VERSIO
 
 add_executable(rall
   main.cpp
+  cli_evaluation.cpp
+  cli_tables.cpp
+  cli_examples.cpp
   cli_datasets.cpp
   cli_localization.cpp
   cli_reproduce.cpp
@@ -70,6 +72,7 @@ add_executable(rall
   commands/sim_compare.cpp
   commands/table_real.cpp
   commands/simulate.cpp
+  commands/frame_span.cpp
   commands/odometry.cpp
 )
 target_include_directories(rall PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -15,6 +15,12 @@ struct RegisteredCommand {
   std::function<int()> run;
 };
 
+// Trajectory evaluation, conversion and regression checks (tools/cli_evaluation.cpp).
+std::vector<RegisteredCommand> register_evaluation_commands(CLI::App& app);
+// The paper's single tables: ro, tracking, real (tools/cli_tables.cpp).
+std::vector<RegisteredCommand> register_table_commands(CLI::App& app);
+// The built-in demo, the embedding networks and radar-to-cart (tools/cli_examples.cpp).
+std::vector<RegisteredCommand> register_example_commands(CLI::App& app);
 // Simulation, datasets, maps and worlds (tools/cli_datasets.cpp).
 std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app);
 // Training, tracking and search (tools/cli_localization.cpp).

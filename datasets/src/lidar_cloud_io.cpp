@@ -9,7 +9,8 @@
 #include <stdexcept>
 #include <system_error>
 
-#include "rall/metrics/input_error.hpp"
+#include "rall/base/atomic_write.hpp"
+#include "rall/base/input_error.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 
 namespace rall::datasets {
@@ -18,7 +19,7 @@ namespace {
 constexpr std::size_t kPointBytes = 16;  // x, y, z, intensity as float32
 
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& what) {
-  metrics::throw_input_error(path.string(), 0, what);
+  base::throw_input_error(path.string(), 0, what);
 }
 
 std::string layout_text(LidarFormat format) {
@@ -144,7 +145,7 @@ void write_lidar_cloud(const std::filesystem::path& path, const LidarCloud& clou
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t k = 0; k < 4; ++k) append_le_float(out, value(i, k));
   }
-  metrics::write_text_atomically(path, out);
+  base::write_text_atomically(path, out);
 }
 
 std::vector<LidarCloudFile> list_lidar_clouds(const std::filesystem::path& folder) {

@@ -1,4 +1,5 @@
 #include "rall/datasets/lidar_map_builder.hpp"
+#include "rall/core/png_write.hpp"
 
 #include <algorithm>
 #include <array>
@@ -11,10 +12,10 @@
 #include <system_error>
 #include <unordered_map>
 
+#include "rall/base/input_error.hpp"
 #include "rall/datasets/mulran_global_pose.hpp"
 #include "rall/datasets/png_file.hpp"
 #include "rall/datasets/robotcar_odometry.hpp"
-#include "rall/metrics/input_error.hpp"
 
 namespace rall::datasets {
 
@@ -213,7 +214,7 @@ std::filesystem::path write_lidar_map(const std::filesystem::path& dir, const Li
   std::filesystem::create_directories(dir);
   core::MapInfo info = map.info;
   info.image = dir / "map.png";
-  write_png_atomically(info.image, map.image);
+  core::write_png_atomically(info.image, map.image);
   const std::filesystem::path json = dir / "map.json";
   core::write_map_json(json, info);
   return json;
@@ -249,7 +250,7 @@ namespace {
 
 [[noreturn]] void fail(const std::filesystem::path& path, std::size_t line,
                        const std::string& what) {
-  metrics::throw_input_error(path.string(), line, what);
+  base::throw_input_error(path.string(), line, what);
 }
 
 // The whitespace-separated fields of a line.

@@ -33,15 +33,16 @@ cv::Mat ModelScanImages::operator()(const Sequence& sequence, std::size_t frame)
                                factor_);
 }
 
-cv::Mat ModelScanImages::operator()(const PolarScan& scan) {
-  const PolarScan filtered = apply_scan_filter(scan, config_.scan_filter, converter_.grid().res_m);
+cv::Mat ModelScanImages::operator()(const core::PolarScan& scan) {
+  const core::PolarScan filtered =
+      apply_scan_filter(scan, config_.scan_filter, converter_.grid().res_m);
   return core::area_downsample(converter_.convert(filtered), config_.image_px, factor_);
 }
 
 cv::Mat ModelScanImages::augmented(const Sequence& sequence, std::size_t frame,
                                    Augmentation augmentation, uint64_t key) {
   if (augmentation == Augmentation::kNone) return (*this)(sequence, frame);
-  PolarScan scan =
+  core::PolarScan scan =
       uses_sim_params(augmentation)
           ? sequence.scan_rendered_with(frame, randomize_sim_params(sequence.sim_params(), key))
           : sequence.scan(frame);

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <string>
 
-#include "rall/metrics/input_error.hpp"
+#include "rall/base/input_error.hpp"
 
 namespace rall::datasets {
 namespace {
@@ -37,7 +37,7 @@ bool parse_line(const std::string& line, int64_t& stamp, double (&values)[kField
 MulRanGlobalPoses read_mulran_global_pose(const std::filesystem::path& csv,
                                           const std::optional<Eigen::Vector2d>& origin_utm) {
   std::ifstream in(csv);
-  if (!in) metrics::throw_input_error(csv.string(), 0, "cannot open (expected global_pose.csv)");
+  if (!in) base::throw_input_error(csv.string(), 0, "cannot open (expected global_pose.csv)");
   MulRanGlobalPoses out;
   std::string line;
   for (std::size_t number = 1; std::getline(in, line); ++number) {
@@ -45,12 +45,12 @@ MulRanGlobalPoses read_mulran_global_pose(const std::filesystem::path& csv,
     int64_t stamp = 0;
     double v[kFields - 1];
     if (!parse_line(line, stamp, v)) {
-      metrics::throw_input_error(csv.string(), number,
-                                 "expected 13 comma-separated numbers (timestamp_ns, then the 3x4 "
-                                 "pose row by row: r11 r12 r13 x r21 r22 r23 y r31 r32 r33 z)");
+      base::throw_input_error(csv.string(), number,
+                              "expected 13 comma-separated numbers (timestamp_ns, then the 3x4 "
+                              "pose row by row: r11 r12 r13 x r21 r22 r23 y r31 r32 r33 z)");
     }
     if (!out.stamps_ns.empty() && stamp < out.stamps_ns.back()) {
-      metrics::throw_input_error(
+      base::throw_input_error(
           csv.string(), number,
           "timestamp " + std::to_string(stamp) + " ns is earlier than the previous line's");
     }
@@ -59,7 +59,7 @@ MulRanGlobalPoses read_mulran_global_pose(const std::filesystem::path& csv,
     out.poses.push_back(
         {v[3] - out.origin_utm.x(), v[7] - out.origin_utm.y(), std::atan2(v[4], v[0])});
   }
-  if (out.poses.empty()) metrics::throw_input_error(csv.string(), 0, "no poses");
+  if (out.poses.empty()) base::throw_input_error(csv.string(), 0, "no poses");
   return out;
 }
 

@@ -1,4 +1,5 @@
 #include "rall/datasets/mulran_radar.hpp"
+#include "rall/core/png_write.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -6,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "rall/base/input_error.hpp"
 #include "rall/datasets/png_file.hpp"
-#include "rall/metrics/input_error.hpp"
 
 namespace rall::datasets {
 namespace {
@@ -16,7 +17,7 @@ constexpr int kRayMetaFields = 4;  // timestamp_ns, azimuth_deg, encoder, sweep_
 
 [[noreturn]] void fail(const std::filesystem::path& path, std::size_t line,
                        const std::string& what) {
-  metrics::throw_input_error(path.string(), line, what);
+  base::throw_input_error(path.string(), line, what);
 }
 
 int64_t stamp_from_name(const std::filesystem::path& path) {
@@ -83,7 +84,8 @@ std::string bad_line_message(const char* begin, const char* end, int bins,
 
 }  // namespace
 
-PolarScan read_mulran_polar_png(const std::filesystem::path& png, const RadarSensor& sensor) {
+core::PolarScan read_mulran_polar_png(const std::filesystem::path& png,
+                                      const core::RadarSensor& sensor) {
   const cv::Mat raw = read_png(png);
   if (raw.type() != CV_8UC1) {
     fail(png, 0,
@@ -97,7 +99,7 @@ PolarScan read_mulran_polar_png(const std::filesystem::path& png, const RadarSen
              std::to_string(sensor.azimuths) + " columns (azimuths), got " +
              std::to_string(raw.rows) + " x " + std::to_string(raw.cols));
   }
-  PolarScan scan;
+  core::PolarScan scan;
   scan.stamp_ns = stamp_from_name(png);
   scan.range_res_m = sensor.range_res_m;
   scan.azimuth_ccw = sensor.azimuth_ccw;
@@ -108,16 +110,17 @@ PolarScan read_mulran_polar_png(const std::filesystem::path& png, const RadarSen
   return scan;
 }
 
-void write_mulran_polar_png(const std::filesystem::path& png, const PolarScan& scan) {
+void write_mulran_polar_png(const std::filesystem::path& png, const core::PolarScan& scan) {
   if (scan.intensities.empty() || scan.intensities.type() != CV_8UC1) {
     throw std::invalid_argument("write_mulran_polar_png: intensities must be non-empty CV_8UC1");
   }
   cv::Mat polar;
   cv::transpose(scan.intensities, polar);
-  write_png_atomically(png, polar);
+  core::write_png_atomically(png, polar);
 }
 
-PolarScan read_mulran_ray_csv(const std::filesystem::path& csv, const RadarSensor& sensor) {
+core::PolarScan read_mulran_ray_csv(const std::filesystem::path& csv,
+                                    const core::RadarSensor& sensor) {
   std::ifstream in(csv, std::ios::binary);
   if (!in) fail(csv, 0, "cannot open (expected a MulRan radar ray CSV)");
   in.seekg(0, std::ios::end);
@@ -125,7 +128,7 @@ PolarScan read_mulran_ray_csv(const std::filesystem::path& csv, const RadarSenso
   in.seekg(0);
   in.read(text.data(), static_cast<std::streamsize>(text.size()));
 
-  PolarScan scan;
+  core::PolarScan scan;
   scan.range_res_m = sensor.range_res_m;
   scan.azimuth_ccw = sensor.azimuth_ccw;
   scan.intensities.create(sensor.azimuths, sensor.bins, CV_8UC1);
@@ -188,7 +191,7 @@ PolarScan read_mulran_ray_csv(const std::filesystem::path& csv, const RadarSenso
                "decrease)");
     }
     scan.azimuth_stamps_ns.push_back(stamp_ns);
-    scan.azimuths_rad.push_back(encoder_to_rad(encoder, sensor.encoder_size));
+    scan.azimuths_rad.push_back(core::encoder_to_rad(encoder, sensor.encoder_size));
     scan.valid.push_back(1);
     ++row;
   }
@@ -197,7 +200,7 @@ PolarScan read_mulran_ray_csv(const std::filesystem::path& csv, const RadarSenso
          "expected " + std::to_string(sensor.azimuths) + " azimuth lines (one sweep of " +
              sensor.name + "), got " + std::to_string(row));
   }
-  if (const int bad = first_azimuth_out_of_order(scan.azimuths_rad); bad >= 0) {
+  if (const int bad = core::first_azimuth_out_of_order(scan.azimuths_rad); bad >= 0) {
     fail(csv, static_cast<std::size_t>(bad) + 1,
          "encoder azimuths must increase once around the circle");
   }

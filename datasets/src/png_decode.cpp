@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "rall/metrics/input_error.hpp"
+#include "rall/base/input_error.hpp"
 
 namespace rall::datasets::detail {
 namespace {
@@ -17,7 +17,7 @@ constexpr std::size_t kChunkOverhead = 12;  // length, type, CRC
 enum class RowFilter : uint8_t { kNone = 0, kSub = 1, kUp = 2, kAverage = 3, kPaeth = 4 };
 
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& what) {
-  metrics::throw_input_error(path.string(), 0, what);
+  base::throw_input_error(path.string(), 0, what);
 }
 
 uint32_t read_be32(const uint8_t* p) {

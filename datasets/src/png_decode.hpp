@@ -11,7 +11,7 @@
 namespace rall::datasets::detail {
 
 // `bytes` is a whole PNG file whose signature, IHDR and chunk bounds were checked already.
-// Throws metrics::InputError naming `path` on a chunk CRC mismatch or corrupt image data.
+// Throws base::InputError naming `path` on a chunk CRC mismatch or corrupt image data.
 cv::Mat decode_gray8_png(const std::filesystem::path& path, const std::vector<uint8_t>& bytes);
 
 }  // namespace rall::datasets::detail

@@ -11,7 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "png_decode.hpp"
-#include "rall/metrics/input_error.hpp"
+#include "rall/base/input_error.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 
 namespace rall::datasets {
@@ -21,7 +21,7 @@ constexpr std::array<uint8_t, 8> kSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 
 constexpr std::size_t kChunkOverhead = 12;  // length, type, CRC
 
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& what) {
-  metrics::throw_input_error(path.string(), 0, what);
+  base::throw_input_error(path.string(), 0, what);
 }
 
 uint32_t read_be32(const uint8_t* p) {
@@ -106,14 +106,6 @@ cv::Mat read_png(const std::filesystem::path& path, PngDecoder decoder) {
   cv::Mat image = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
   if (image.empty()) fail(path, "corrupt PNG: the image data cannot be decoded");
   return image;
-}
-
-void write_png_atomically(const std::filesystem::path& path, const cv::Mat& image) {
-  std::vector<uint8_t> encoded;
-  if (!cv::imencode(".png", image, encoded)) {
-    throw std::runtime_error("cannot encode a PNG for " + path.string());
-  }
-  metrics::write_text_atomically(path, std::string(encoded.begin(), encoded.end()));
 }
 
 }  // namespace rall::datasets

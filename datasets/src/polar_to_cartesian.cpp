@@ -15,7 +15,7 @@ constexpr double kTwoPi = 2.0 * M_PI;
 // A remap coordinate far enough outside the source that bilinear reads only the zero border.
 constexpr float kOutsideCoord = -4.0f;
 
-void check_scan(const PolarScan& scan) {
+void check_scan(const core::PolarScan& scan) {
   if (scan.intensities.empty() || scan.intensities.type() != CV_8UC1) {
     throw std::invalid_argument("polar_to_cartesian: intensities must be non-empty CV_8UC1");
   }
@@ -32,7 +32,7 @@ void check_scan(const PolarScan& scan) {
                                   " rad is outside [0, 2 pi)");
     }
   }
-  if (const int bad = first_azimuth_out_of_order(scan.azimuths_rad); bad >= 0) {
+  if (const int bad = core::first_azimuth_out_of_order(scan.azimuths_rad); bad >= 0) {
     throw std::invalid_argument("polar_to_cartesian: azimuth of row " + std::to_string(bad) +
                                 " goes back (azimuths must increase once around the circle)");
   }
@@ -54,7 +54,7 @@ PolarToCartesian::PolarToCartesian(const CartesianGrid& grid) : grid_(grid) {
   }
 }
 
-void PolarToCartesian::build_geometry(const PolarScan& scan) {
+void PolarToCartesian::build_geometry(const core::PolarScan& scan) {
   Geometry& g = geometry_;
   g.bins = scan.bin_count();
   g.range_res_m = scan.range_res_m;
@@ -128,7 +128,7 @@ void PolarToCartesian::build_tables(const std::vector<double>& azimuths_rad) {
   table_azimuths_ = azimuths_rad;
 }
 
-cv::Mat PolarToCartesian::convert(const PolarScan& scan) {
+cv::Mat PolarToCartesian::convert(const core::PolarScan& scan) {
   check_scan(scan);
   if (geometry_.range_coord.empty() || geometry_.bins != scan.bin_count() ||
       geometry_.range_res_m != scan.range_res_m || geometry_.azimuth_ccw != scan.azimuth_ccw) {
@@ -148,7 +148,7 @@ cv::Mat PolarToCartesian::convert(const PolarScan& scan) {
   return out;
 }
 
-cv::Mat polar_to_cartesian(const PolarScan& scan, const CartesianGrid& grid) {
+cv::Mat polar_to_cartesian(const core::PolarScan& scan, const CartesianGrid& grid) {
   PolarToCartesian converter(grid);
   return converter.convert(scan);
 }

@@ -1,5 +1,6 @@
 #include "rall/datasets/pose_file.hpp"
 
+#include "rall/base/atomic_write.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 
 namespace rall::datasets {
@@ -36,7 +37,7 @@ void write_odometry_steps_file(const std::filesystem::path& path,
     std::snprintf(line, sizeof line, "%.9g %.9g %.9g\n", s.x, s.y, s.theta);
     text += line;
   }
-  metrics::write_text_atomically(path, text);
+  base::write_text_atomically(path, text);
 }
 
 }  // namespace rall::datasets

@@ -2,10 +2,10 @@
 
 #include <stdexcept>
 
+#include "rall/base/input_error.hpp"
 #include "rall/datasets/mulran_radar.hpp"
 #include "rall/datasets/png_file.hpp"
 #include "rall/datasets/robotcar_radar.hpp"
-#include "rall/metrics/input_error.hpp"
 
 namespace rall::datasets {
 
@@ -32,27 +32,27 @@ std::string radar_format_name(RadarFormat format) {
 RadarFormat detect_radar_format(const std::filesystem::path& path) {
   if (path.extension() == ".csv") return RadarFormat::kMulRanRay;
   const PngHeader header = read_png_header(path);
-  const RadarSensor robotcar = cts350x();
-  const RadarSensor mulran = cir204h();
+  const core::RadarSensor robotcar = core::cts350x();
+  const core::RadarSensor mulran = core::cir204h();
   if (header.width == kRobotCarMetaBytes + robotcar.bins) return RadarFormat::kRobotCar;
   if (header.width == mulran.azimuths && header.height == mulran.bins) {
     return RadarFormat::kMulRanPolar;
   }
-  metrics::throw_input_error(path.string(), 0,
-                             "cannot tell the radar format of a " + std::to_string(header.width) +
-                                 " x " + std::to_string(header.height) + " PNG (expected " +
-                                 std::to_string(kRobotCarMetaBytes + robotcar.bins) +
-                                 " wide for RobotCar or " + std::to_string(mulran.azimuths) +
-                                 " x " + std::to_string(mulran.bins) +
-                                 " for a MulRan polar image); give the format explicitly");
+  base::throw_input_error(path.string(), 0,
+                          "cannot tell the radar format of a " + std::to_string(header.width) +
+                              " x " + std::to_string(header.height) + " PNG (expected " +
+                              std::to_string(kRobotCarMetaBytes + robotcar.bins) +
+                              " wide for RobotCar or " + std::to_string(mulran.azimuths) + " x " +
+                              std::to_string(mulran.bins) +
+                              " for a MulRan polar image); give the format explicitly");
 }
 
-RadarSensor default_sensor(RadarFormat format) {
-  return format == RadarFormat::kRobotCar ? cts350x() : cir204h();
+core::RadarSensor default_sensor(RadarFormat format) {
+  return format == RadarFormat::kRobotCar ? core::cts350x() : core::cir204h();
 }
 
-PolarScan read_radar_scan(const std::filesystem::path& path, RadarFormat format,
-                          const RadarSensor& sensor) {
+core::PolarScan read_radar_scan(const std::filesystem::path& path, RadarFormat format,
+                                const core::RadarSensor& sensor) {
   switch (format) {
     case RadarFormat::kRobotCar:
       return read_robotcar_scan(path, sensor);

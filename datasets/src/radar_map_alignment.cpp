@@ -24,7 +24,7 @@ double zncc(const cv::Mat& a, const cv::Mat& b) {
   return cv::mean(za.mul(zb))[0];
 }
 
-cv::Mat alignment_scan_image(const PolarScan& scan, const AlignmentSearch& search) {
+cv::Mat alignment_scan_image(const core::PolarScan& scan, const AlignmentSearch& search) {
   CartesianGrid grid;
   grid.size_px = search.image_px;
   grid.res_m = search.res_m;
@@ -44,7 +44,7 @@ cv::Mat alignment_map_image(const cv::Mat& map, const core::MapInfo& info, const
   return blurred;
 }
 
-AlignmentResult align_scan_to_map(const PolarScan& scan, const cv::Mat& map,
+AlignmentResult align_scan_to_map(const core::PolarScan& scan, const cv::Mat& map,
                                   const core::MapInfo& info, const core::Pose2& start,
                                   const AlignmentSearch& search) {
   const cv::Mat radar = alignment_scan_image(scan, search);
@@ -77,13 +77,13 @@ std::vector<core::Pose2> move_chain(const std::vector<core::Pose2>& chain, const
   return out;
 }
 
-AlignmentResult align_chain_to_map(const std::vector<PolarScan>& scans, const cv::Mat& map,
+AlignmentResult align_chain_to_map(const std::vector<core::PolarScan>& scans, const cv::Mat& map,
                                    const core::MapInfo& info, const std::vector<core::Pose2>& chain,
                                    const AlignmentSearch& search) {
   if (scans.empty() || scans.size() != chain.size())
     throw std::invalid_argument("align_chain_to_map: one pose per scan, at least one");
   std::vector<cv::Mat> radar;
-  for (const PolarScan& s : scans) radar.push_back(alignment_scan_image(s, search));
+  for (const core::PolarScan& s : scans) radar.push_back(alignment_scan_image(s, search));
   auto score = [&](const core::Pose2& d) {
     const std::vector<core::Pose2> moved = move_chain(chain, d);
     double sum = 0.0;

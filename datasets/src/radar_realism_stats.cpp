@@ -23,7 +23,7 @@ constexpr double kRingM = 2.5, kRingReferenceM = 10.0;
 constexpr int kCartesianPx = 512;
 constexpr double kCartesianResM = 0.25;
 
-double wall_continuity(const PolarScan& scan) {
+double wall_continuity(const core::PolarScan& scan) {
   core::ScanFilterConfig filter;
   filter.kind = core::ScanFilter::kKStrongest;
   const cv::Mat kept = apply_scan_filter(scan, filter).intensities;
@@ -45,7 +45,7 @@ double wall_continuity(const PolarScan& scan) {
   return returns ? static_cast<double>(continued) / static_cast<double>(returns) : 0.0;
 }
 
-double azimuth_hf_power(const PolarScan& scan) {
+double azimuth_hf_power(const core::PolarScan& scan) {
   const int first = static_cast<int>(kSpectrumMinRangeM / scan.range_res_m);
   const int last =
       std::min(scan.bin_count(), static_cast<int>(kSpectrumMaxRangeM / scan.range_res_m));
@@ -70,7 +70,7 @@ double azimuth_hf_power(const PolarScan& scan) {
   return all > 0.0 ? high / all : 0.0;
 }
 
-double near_ring_ratio(const PolarScan& scan) {
+double near_ring_ratio(const core::PolarScan& scan) {
   const int ring = std::max(1, static_cast<int>(kRingM / scan.range_res_m));
   const int reference =
       std::min(scan.bin_count(), static_cast<int>(kRingReferenceM / scan.range_res_m));
@@ -79,7 +79,7 @@ double near_ring_ratio(const PolarScan& scan) {
   return inner / std::max(outer, 1e-9);
 }
 
-std::array<double, kMapZnccRingEdgesM.size() - 1> map_zncc(const PolarScan& scan,
+std::array<double, kMapZnccRingEdgesM.size() - 1> map_zncc(const core::PolarScan& scan,
                                                            const cv::Mat& map,
                                                            const MapReference& ref) {
   CartesianGrid grid;
@@ -109,8 +109,8 @@ std::array<double, kMapZnccRingEdgesM.size() - 1> map_zncc(const PolarScan& scan
 
 }  // namespace
 
-RadarRealismStats compute_realism_stats(const std::vector<PolarScan>& scans, const cv::Mat& map,
-                                        const std::vector<MapReference>& maps) {
+RadarRealismStats compute_realism_stats(const std::vector<core::PolarScan>& scans,
+                                        const cv::Mat& map, const std::vector<MapReference>& maps) {
   if (scans.empty()) throw std::invalid_argument("compute_realism_stats: no scans");
   if (!maps.empty() && maps.size() != scans.size())
     throw std::invalid_argument("compute_realism_stats: one map reference per scan");

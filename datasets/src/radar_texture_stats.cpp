@@ -16,7 +16,7 @@ struct BinWindow {
   int end = 0;  // exclusive
 };
 
-BinWindow bin_window(const PolarScan& scan, const TextureWindow& window) {
+BinWindow bin_window(const core::PolarScan& scan, const TextureWindow& window) {
   const double max_range =
       window.max_range_m > 0.0 ? window.max_range_m : scan.bin_count() * scan.range_res_m;
   BinWindow w;
@@ -31,7 +31,7 @@ struct LagSums {
   double variance = 0.0;
 };
 
-double energy_on_map(const PolarScan& scan, const BinWindow& w, const MapReference& ref,
+double energy_on_map(const core::PolarScan& scan, const BinWindow& w, const MapReference& ref,
                      double* total) {
   const double c = std::cos(ref.pose.theta), s = std::sin(ref.pose.theta);
   const double sign = scan.azimuth_ccw ? 1.0 : -1.0;
@@ -66,7 +66,7 @@ cv::Mat dilate_occupied(const cv::Mat& map, double res_m, double radius_m) {
   return dilated;
 }
 
-RadarTextureStats compute_texture_stats(const std::vector<PolarScan>& scans,
+RadarTextureStats compute_texture_stats(const std::vector<core::PolarScan>& scans,
                                         const TextureWindow& window,
                                         const std::vector<MapReference>& maps) {
   if (scans.empty()) throw std::invalid_argument("compute_texture_stats: no scans");
@@ -74,7 +74,7 @@ RadarTextureStats compute_texture_stats(const std::vector<PolarScan>& scans,
     throw std::invalid_argument("compute_texture_stats: one map reference per scan expected");
   RadarTextureStats stats;
   double sum = 0.0;
-  for (const PolarScan& scan : scans) {
+  for (const core::PolarScan& scan : scans) {
     const BinWindow w = bin_window(scan, window);
     for (int a = 0; a < scan.azimuth_count(); ++a) {
       const uint8_t* row = scan.intensities.ptr<uint8_t>(a);
@@ -94,7 +94,7 @@ RadarTextureStats compute_texture_stats(const std::vector<PolarScan>& scans,
   const double m = stats.mean_intensity;
   LagSums az{std::vector<double>(kAzimuthLags.size(), 0.0), 0.0};
   LagSums rg{std::vector<double>(kRangeLags.size(), 0.0), 0.0};
-  for (const PolarScan& scan : scans) {
+  for (const core::PolarScan& scan : scans) {
     const BinWindow w = bin_window(scan, window);
     const int rows = scan.azimuth_count();
     for (int a = 0; a < rows; ++a) {

@@ -7,7 +7,7 @@
 #include <string>
 #include <utility>
 
-#include "rall/metrics/input_error.hpp"
+#include "rall/base/input_error.hpp"
 
 namespace rall::datasets {
 namespace {
@@ -52,10 +52,10 @@ Columns find_columns(const std::filesystem::path& csv, const std::vector<std::st
     if (found[k] == header.size()) missing += std::string(missing.empty() ? "" : ", ") + names[k];
   }
   if (!missing.empty()) {
-    metrics::throw_input_error(csv.string(), 1,
-                               "missing column(s) " + missing +
-                                   " (expected a header naming source_radar_timestamp, "
-                                   "destination_radar_timestamp, x, y and yaw)");
+    base::throw_input_error(csv.string(), 1,
+                            "missing column(s) " + missing +
+                                " (expected a header naming source_radar_timestamp, "
+                                "destination_radar_timestamp, x, y and yaw)");
   }
   return {found[0], found[1], found[2], found[3], found[4], header.size()};
 }
@@ -64,10 +64,10 @@ Columns find_columns(const std::filesystem::path& csv, const std::vector<std::st
 
 std::vector<RobotCarOdometryRow> read_robotcar_radar_odometry(const std::filesystem::path& csv) {
   std::ifstream in(csv);
-  if (!in) metrics::throw_input_error(csv.string(), 0, "cannot open (expected radar_odometry.csv)");
+  if (!in) base::throw_input_error(csv.string(), 0, "cannot open (expected radar_odometry.csv)");
   std::string line;
   if (!std::getline(in, line)) {
-    metrics::throw_input_error(csv.string(), 0, "empty file (expected a header line)");
+    base::throw_input_error(csv.string(), 0, "empty file (expected a header line)");
   }
   if (!line.empty() && line.back() == '\r') line.pop_back();
   const Columns col = find_columns(csv, split_fields(line));
@@ -78,19 +78,19 @@ std::vector<RobotCarOdometryRow> read_robotcar_radar_odometry(const std::filesys
     if (line.find_first_not_of(" \t") == std::string::npos) continue;
     const std::vector<std::string> fields = split_fields(line);
     if (fields.size() != col.count) {
-      metrics::throw_input_error(csv.string(), number,
-                                 "expected " + std::to_string(col.count) +
-                                     " comma-separated fields as in the header, got " +
-                                     std::to_string(fields.size()));
+      base::throw_input_error(csv.string(), number,
+                              "expected " + std::to_string(col.count) +
+                                  " comma-separated fields as in the header, got " +
+                                  std::to_string(fields.size()));
     }
     RobotCarOdometryRow row;
     if (!parse_number(fields[col.source], row.source_us) ||
         !parse_number(fields[col.destination], row.destination_us)) {
-      metrics::throw_input_error(csv.string(), number, "radar timestamps must be integers");
+      base::throw_input_error(csv.string(), number, "radar timestamps must be integers");
     }
     if (!parse_number(fields[col.x], row.x) || !parse_number(fields[col.y], row.y) ||
         !parse_number(fields[col.yaw], row.yaw)) {
-      metrics::throw_input_error(csv.string(), number, "x, y and yaw must be numbers");
+      base::throw_input_error(csv.string(), number, "x, y and yaw must be numbers");
     }
     rows.push_back(row);
   }

@@ -1,4 +1,5 @@
 #include "rall/datasets/robotcar_radar.hpp"
+#include "rall/core/png_write.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -7,15 +8,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "rall/base/input_error.hpp"
 #include "rall/datasets/png_file.hpp"
-#include "rall/metrics/input_error.hpp"
 
 namespace rall::datasets {
 namespace {
 
 [[noreturn]] void fail(const std::filesystem::path& path, std::size_t line,
                        const std::string& what) {
-  metrics::throw_input_error(path.string(), line, what);
+  base::throw_input_error(path.string(), line, what);
 }
 
 int64_t read_le_int64(const uint8_t* p) {
@@ -40,7 +41,7 @@ void write_le(uint8_t* p, uint64_t value, int bytes) {
 
 }  // namespace
 
-void write_robotcar_scan(const std::filesystem::path& png, const PolarScan& scan,
+void write_robotcar_scan(const std::filesystem::path& png, const core::PolarScan& scan,
                          int encoder_size) {
   const int rows = scan.azimuth_count();
   if (scan.intensities.type() != CV_8UC1 || static_cast<int>(scan.azimuths_rad.size()) != rows ||
@@ -63,10 +64,11 @@ void write_robotcar_scan(const std::filesystem::path& png, const PolarScan& scan
     std::copy(scan.intensities.ptr<uint8_t>(i), scan.intensities.ptr<uint8_t>(i) + scan.bin_count(),
               row + kRobotCarMetaBytes);
   }
-  write_png_atomically(png, raw);
+  core::write_png_atomically(png, raw);
 }
 
-PolarScan read_robotcar_scan(const std::filesystem::path& png, const RadarSensor& sensor) {
+core::PolarScan read_robotcar_scan(const std::filesystem::path& png,
+                                   const core::RadarSensor& sensor) {
   const cv::Mat raw = read_png(png);
   if (raw.type() != CV_8UC1) {
     fail(png, 0,
@@ -83,7 +85,7 @@ PolarScan read_robotcar_scan(const std::filesystem::path& png, const RadarSensor
              std::to_string(raw.rows) + " x " + std::to_string(raw.cols));
   }
 
-  PolarScan scan;
+  core::PolarScan scan;
   scan.range_res_m = sensor.range_res_m;
   scan.azimuth_ccw = sensor.azimuth_ccw;
   scan.azimuth_stamps_ns.resize(raw.rows);
@@ -104,10 +106,10 @@ PolarScan read_robotcar_scan(const std::filesystem::path& png, const RadarSensor
                " us is earlier than the previous row's (timestamps must not decrease)");
     }
     scan.azimuth_stamps_ns[i] = stamp_us * 1000;
-    scan.azimuths_rad[i] = encoder_to_rad(encoder, sensor.encoder_size);
+    scan.azimuths_rad[i] = core::encoder_to_rad(encoder, sensor.encoder_size);
     scan.valid[i] = row[10] == 255 ? 1 : 0;
   }
-  if (const int bad = first_azimuth_out_of_order(scan.azimuths_rad); bad >= 0) {
+  if (const int bad = core::first_azimuth_out_of_order(scan.azimuths_rad); bad >= 0) {
     fail(png, 0,
          "row " + std::to_string(bad) + ": encoder azimuths must increase once around the circle");
   }

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "rall/datasets/sim_random.hpp"
+#include "rall/base/random.hpp"
 
 namespace rall::datasets {
 
@@ -18,7 +18,7 @@ uint8_t clamp_level(double v) {
   return static_cast<uint8_t>(std::clamp(std::lround(v), 0L, 255L));
 }
 
-int uniform_int(SimRandom& rng, int lo, int hi) {  // [lo, hi]
+int uniform_int(base::Random& rng, int lo, int hi) {  // [lo, hi]
   return lo +
          static_cast<int>(std::min<double>(hi - lo, std::floor(rng.uniform() * (hi - lo + 1))));
 }
@@ -28,7 +28,7 @@ void raise_to(uint8_t& bin, double level) {
 }
 
 // Thin arcs at the range of strong returns, as a reflector's azimuth sidelobes draw them.
-void add_range_arcs(cv::Mat& img, SimRandom& rng, const ArtefactRanges& r, double deg_per_az) {
+void add_range_arcs(cv::Mat& img, base::Random& rng, const ArtefactRanges& r, double deg_per_az) {
   const int arcs = uniform_int(rng, 0, r.max_range_arcs);
   if (arcs == 0) return;
   std::vector<std::pair<uint8_t, int>> peaks;  // (level, azimuth * cols + bin), per-azimuth max
@@ -54,7 +54,7 @@ void add_range_arcs(cv::Mat& img, SimRandom& rng, const ArtefactRanges& r, doubl
   }
 }
 
-void add_radial_streaks(cv::Mat& img, SimRandom& rng, const ArtefactRanges& r) {
+void add_radial_streaks(cv::Mat& img, base::Random& rng, const ArtefactRanges& r) {
   const double prob = rng.uniform(0.0, r.streak_prob_max);
   for (int a = 0; a < img.rows; ++a) {
     if (rng.uniform() >= prob) continue;
@@ -64,7 +64,7 @@ void add_radial_streaks(cv::Mat& img, SimRandom& rng, const ArtefactRanges& r) {
   }
 }
 
-void add_clutter_blobs(cv::Mat& img, SimRandom& rng, const ArtefactRanges& r, double res_m) {
+void add_clutter_blobs(cv::Mat& img, base::Random& rng, const ArtefactRanges& r, double res_m) {
   const int blobs = uniform_int(rng, 0, r.max_clutter_blobs);
   for (int b = 0; b < blobs; ++b) {
     const int a0 = uniform_int(rng, 0, img.rows - 1), width = uniform_int(rng, 1, 4);
@@ -102,9 +102,10 @@ Augmentation augmentation_from_name(const std::string& name) {
                               "' (known: none, artefacts, sim_params, both)");
 }
 
-PolarScan augment_artefacts(const PolarScan& scan, uint64_t key, const ArtefactRanges& r) {
-  SimRandom rng(stream_seed(key, kArtefactStream, 0));
-  PolarScan out = scan;
+core::PolarScan augment_artefacts(const core::PolarScan& scan, uint64_t key,
+                                  const ArtefactRanges& r) {
+  base::Random rng(base::stream_seed(key, kArtefactStream, 0));
+  core::PolarScan out = scan;
   cv::Mat img = scan.intensities.clone();
   const double gain = rng.uniform(-r.gain_levels, r.gain_levels);
   for (int a = 0; a < img.rows; ++a) {
@@ -137,10 +138,10 @@ PolarScan augment_artefacts(const PolarScan& scan, uint64_t key, const ArtefactR
   return out;
 }
 
-RadarSimParams randomize_sim_params(const RadarSimParams& base, uint64_t key,
-                                    const RandomizedSimRanges& r) {
-  SimRandom rng(stream_seed(key, kSimParamStream, 0));
-  RadarSimParams p = base;
+sim::RadarSimParams randomize_sim_params(const sim::RadarSimParams& base, uint64_t key,
+                                         const RandomizedSimRanges& r) {
+  base::Random rng(base::stream_seed(key, kSimParamStream, 0));
+  sim::RadarSimParams p = base;
   p.beam_width_deg *= rng.uniform(r.beam_width_scale_min, r.beam_width_scale_max);
   p.facet_sigma_db = rng.uniform(r.facet_sigma_min_db, r.facet_sigma_max_db);
   p.incidence_exponent = rng.uniform(r.incidence_exponent_min, r.incidence_exponent_max);

@@ -6,10 +6,10 @@
 
 namespace rall::datasets {
 
-PolarScan apply_scan_filter(const PolarScan& scan, const core::ScanFilterConfig& filter,
-                            double sample_spacing_m) {
+core::PolarScan apply_scan_filter(const core::PolarScan& scan, const core::ScanFilterConfig& filter,
+                                  double sample_spacing_m) {
   if (filter.kind == core::ScanFilter::kNone) return scan;
-  PolarScan out = scan;
+  core::PolarScan out = scan;
   // A new buffer: assigning zeros() to the shared copy would write into the caller's scan.
   out.intensities = cv::Mat(scan.intensities.size(), CV_8UC1, cv::Scalar(0));
   // Bin j's centre is (j + 0.5) * res: the first bin beyond min_range_m.

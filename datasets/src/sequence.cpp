@@ -6,19 +6,19 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "rall/base/input_error.hpp"
 #include "rall/datasets/mulran_global_pose.hpp"
 #include "rall/datasets/mulran_radar.hpp"
 #include "rall/datasets/png_file.hpp"
 #include "rall/datasets/polar_to_cartesian.hpp"
 #include "rall/datasets/pose_file.hpp"
-#include "rall/datasets/radar_simulator.hpp"
 #include "rall/datasets/release_catalog.hpp"
 #include "rall/datasets/robotcar_odometry.hpp"
 #include "rall/datasets/robotcar_radar.hpp"
-#include "rall/datasets/sim_params.hpp"
-#include "rall/datasets/sim_world.hpp"
 #include "rall/datasets/simulated_sequence.hpp"
-#include "rall/metrics/input_error.hpp"
+#include "rall/sim/radar_simulator.hpp"
+#include "rall/sim/sim_params.hpp"
+#include "rall/sim/sim_world.hpp"
 
 namespace rall::datasets {
 
@@ -27,9 +27,9 @@ namespace fs = std::filesystem;
 struct Sequence::OnDemand {
   cv::Mat map;
   core::MapInfo info;
-  RadarSimParams params;
-  std::unique_ptr<SimWorld> world;
-  std::unique_ptr<RadarSimulator> simulator;
+  sim::RadarSimParams params;
+  std::unique_ptr<sim::SimWorld> world;
+  std::unique_ptr<sim::RadarSimulator> simulator;
   std::vector<core::Pose2> route;
 };
 
@@ -43,7 +43,7 @@ fs::path resolve(const fs::path& dir, const std::string& file) {
 std::vector<std::pair<int64_t, fs::path>> list_numbered_pngs(const fs::path& folder,
                                                              bool allow_empty = false) {
   if (!fs::is_directory(folder))
-    metrics::throw_input_error(folder.string(), 0, "missing radar folder");
+    base::throw_input_error(folder.string(), 0, "missing radar folder");
   std::vector<std::pair<int64_t, fs::path>> files;
   for (const auto& entry : fs::directory_iterator(folder)) {
     if (entry.path().extension() != ".png") continue;
@@ -51,11 +51,11 @@ std::vector<std::pair<int64_t, fs::path>> list_numbered_pngs(const fs::path& fol
     int64_t stamp = 0;
     const auto [end, ec] = std::from_chars(stem.data(), stem.data() + stem.size(), stamp);
     if (ec != std::errc() || end != stem.data() + stem.size())
-      metrics::throw_input_error(entry.path().string(), 0, "a radar file name must be a timestamp");
+      base::throw_input_error(entry.path().string(), 0, "a radar file name must be a timestamp");
     files.emplace_back(stamp, entry.path());
   }
   if (files.empty() && !allow_empty)
-    metrics::throw_input_error(folder.string(), 0, "no radar scans (.png) in the folder");
+    base::throw_input_error(folder.string(), 0, "no radar scans (.png) in the folder");
   std::sort(files.begin(), files.end());
   return files;
 }
@@ -63,10 +63,10 @@ std::vector<std::pair<int64_t, fs::path>> list_numbered_pngs(const fs::path& fol
 core::Pose2 interpolate(const MulRanGlobalPoses& gt, int64_t stamp, const fs::path& file) {
   const auto it = std::lower_bound(gt.stamps_ns.begin(), gt.stamps_ns.end(), stamp);
   if (it == gt.stamps_ns.end() || (it == gt.stamps_ns.begin() && *it != stamp))
-    metrics::throw_input_error(file.string(), 0,
-                               "no GT around radar stamp " + std::to_string(stamp) +
-                                   " ns (GT spans " + std::to_string(gt.stamps_ns.front()) + ".." +
-                                   std::to_string(gt.stamps_ns.back()) + ")");
+    base::throw_input_error(file.string(), 0,
+                            "no GT around radar stamp " + std::to_string(stamp) + " ns (GT spans " +
+                                std::to_string(gt.stamps_ns.front()) + ".." +
+                                std::to_string(gt.stamps_ns.back()) + ")");
   const std::size_t k = static_cast<std::size_t>(it - gt.stamps_ns.begin());
   if (*it == stamp) return gt.poses[k];
   const core::Pose2& a = gt.poses[k - 1];
@@ -94,10 +94,10 @@ Sequence Sequence::open(const fs::path& dir) {
   const std::size_t n = static_cast<std::size_t>(d.num_frames);
   auto need = [&](std::size_t available, const fs::path& what) {
     if (available < first + n)
-      metrics::throw_input_error(what.string(), 0,
-                                 "holds " + std::to_string(available) +
-                                     " frames; sequence.json asks for " +
-                                     std::to_string(first + n) + " (first_frame + num_frames)");
+      base::throw_input_error(what.string(), 0,
+                              "holds " + std::to_string(available) +
+                                  " frames; sequence.json asks for " + std::to_string(first + n) +
+                                  " (first_frame + num_frames)");
   };
 
   std::vector<std::pair<int64_t, fs::path>> radar;  // stamp in the layout's unit, file
@@ -129,9 +129,9 @@ Sequence Sequence::open(const fs::path& dir) {
     const auto chain =
         integrate_robotcar_odometry(read_robotcar_radar_odometry(gt_path), stamps, d.gt_to_map);
     if (chain.poses.size() < n)
-      metrics::throw_input_error(gt_path.string(), 0,
-                                 "joins only " + std::to_string(chain.poses.size()) + " of the " +
-                                     std::to_string(n) + " scans into a trajectory");
+      base::throw_input_error(gt_path.string(), 0,
+                              "joins only " + std::to_string(chain.poses.size()) + " of the " +
+                                  std::to_string(n) + " scans into a trajectory");
     gt = chain.poses;
   } else {  // mulran-global-pose
     need(radar.size(), root / "sensor_data/radar/polar");
@@ -161,9 +161,9 @@ Sequence Sequence::open(const fs::path& dir) {
     const fs::path odom = resolve(root, d.odom_file);
     const std::vector<core::Pose2> steps = read_odometry_steps_file(odom);
     if (n > 0 && steps.size() < first + n - 1)
-      metrics::throw_input_error(odom.string(), 0,
-                                 "holds " + std::to_string(steps.size()) + " steps; " +
-                                     std::to_string(first + n - 1) + " needed");
+      base::throw_input_error(odom.string(), 0,
+                              "holds " + std::to_string(steps.size()) + " steps; " +
+                                  std::to_string(first + n - 1) + " needed");
     if (n > 0) s.odometry_.assign(steps.begin() + first, steps.begin() + first + n - 1);
   }
   return s;
@@ -179,13 +179,13 @@ SequenceDescription describe_real_sequence(const fs::path& data_dir, const std::
   d.radar_source = "real";
   if (layout == "robotcar") {
     d.sensor = "cts350x";
-    d.range_res_m = cts350x().range_res_m;
+    d.range_res_m = core::cts350x().range_res_m;
     d.gt_file = "gt/radar_odometry.csv";
     d.gt_format = "robotcar-radar-odometry";
     d.num_frames = static_cast<int>(read_robotcar_timestamps(data_dir / "radar.timestamps").size());
   } else if (layout == "mulran") {
     d.sensor = "cir204h";
-    d.range_res_m = cir204h().range_res_m;
+    d.range_res_m = core::cir204h().range_res_m;
     d.gt_file = "global_pose.csv";
     d.gt_format = "mulran-global-pose";
     d.num_frames =
@@ -195,7 +195,7 @@ SequenceDescription describe_real_sequence(const fs::path& data_dir, const std::
                                 layout + "'");
   }
   if (!fs::exists(data_dir / d.gt_file))
-    metrics::throw_input_error((data_dir / d.gt_file).string(), 0, "missing GT of the layout");
+    base::throw_input_error((data_dir / d.gt_file).string(), 0, "missing GT of the layout");
   return d;
 }
 
@@ -209,9 +209,9 @@ fs::path Sequence::map_json() const {
   return resolve(dir_, description_.map);
 }
 
-PolarScan Sequence::scan(std::size_t i) const {
+core::PolarScan Sequence::scan(std::size_t i) const {
   const SequenceFrame& f = frames_.at(i);
-  const RadarSensor sensor = sensor_of(description_);
+  const core::RadarSensor sensor = sensor_of(description_);
   if (description_.layout == "release")
     throw std::invalid_argument("frame " + std::to_string(i) +
                                 ": the release layout holds pre-rendered cartesian images, no "
@@ -221,55 +221,56 @@ PolarScan Sequence::scan(std::size_t i) const {
     return read_mulran_polar_png(f.radar_file, sensor);
   }
   if (description_.radar_source != "simulated")
-    metrics::throw_input_error(f.radar_file.empty() ? dir_.string() : f.radar_file.string(), 0,
-                               "missing radar scan of frame " + std::to_string(i));
+    base::throw_input_error(f.radar_file.empty() ? dir_.string() : f.radar_file.string(), 0,
+                            "missing radar scan of frame " + std::to_string(i));
   return render_on_demand(i, nullptr);
 }
 
 void Sequence::prepare_on_demand() const {
   if (on_demand_) return;
-  const RadarSensor sensor = sensor_of(description_);
+  const core::RadarSensor sensor = sensor_of(description_);
   auto od = std::make_unique<OnDemand>();
   od->info = core::read_map_json(map_json());
   od->map = core::load_map_image(od->info);
-  od->params = sim_params_from_json(*description_.sim_params);
+  od->params = sim::sim_params_from_json(*description_.sim_params);
   od->route = read_pose2_file(resolve(dir_, description_.sim_route));
   const cv::Mat vegetation = load_vegetation_mask(
       description_.sim_vegetation.empty() ? fs::path() : resolve(dir_, description_.sim_vegetation),
       od->map);
-  od->world = std::make_unique<SimWorld>(od->map, od->info, od->route, od->params,
-                                         *description_.sim_seed, vegetation);
+  od->world = std::make_unique<sim::SimWorld>(od->map, od->info, od->route, od->params,
+                                              *description_.sim_seed, vegetation);
   od->simulator =
-      std::make_unique<RadarSimulator>(*od->world, sensor, od->params, *description_.sim_seed);
+      std::make_unique<sim::RadarSimulator>(*od->world, sensor, od->params, *description_.sim_seed);
   on_demand_ = std::move(od);
 }
 
-PolarScan Sequence::render_on_demand(std::size_t i, const RadarSimParams* params) const {
+core::PolarScan Sequence::render_on_demand(std::size_t i, const sim::RadarSimParams* params) const {
   prepare_on_demand();
   const int route_frame =
       description_.sim_route_first + description_.first_frame + static_cast<int>(i);
   if (route_frame >= static_cast<int>(on_demand_->route.size()))
-    metrics::throw_input_error(resolve(dir_, description_.sim_route).string(), 0,
-                               "has no pose for frame " + std::to_string(route_frame));
+    base::throw_input_error(resolve(dir_, description_.sim_route).string(), 0,
+                            "has no pose for frame " + std::to_string(route_frame));
   // The route's own pose, not the GT read back from text: the same bytes as when written.
   const core::Pose2& pose = on_demand_->route[route_frame];
   if (!params)
     return render_as_written(*on_demand_->simulator, route_frame, pose,
                              on_demand_->params.frame_period_s, description_.layout);
-  const RadarSimulator other(*on_demand_->world, sensor_of(description_), *params,
-                             *description_.sim_seed);
+  const sim::RadarSimulator other(*on_demand_->world, sensor_of(description_), *params,
+                                  *description_.sim_seed);
   return render_as_written(other, route_frame, pose, on_demand_->params.frame_period_s,
                            description_.layout);
 }
 
-const RadarSimParams& Sequence::sim_params() const {
+const sim::RadarSimParams& Sequence::sim_params() const {
   if (!is_simulated())
     throw std::invalid_argument(dir_.string() + ": not a simulated sequence (no sim_params)");
   prepare_on_demand();
   return on_demand_->params;
 }
 
-PolarScan Sequence::scan_rendered_with(std::size_t i, const RadarSimParams& params) const {
+core::PolarScan Sequence::scan_rendered_with(std::size_t i,
+                                             const sim::RadarSimParams& params) const {
   frames_.at(i);
   if (!is_simulated())
     throw std::invalid_argument(dir_.string() +
@@ -281,15 +282,15 @@ cv::Mat Sequence::cartesian(std::size_t i, const CartesianGrid& grid) const {
   if (description_.layout != "release") return polar_to_cartesian(scan(i), grid);
   const SequenceFrame& f = frames_.at(i);
   if (f.radar_file.empty())
-    metrics::throw_input_error((dir_ / "sequence.json").string(), 0,
-                               "the release layout needs radar_dir for its radar images");
+    base::throw_input_error((dir_ / "sequence.json").string(), 0,
+                            "the release layout needs radar_dir for its radar images");
   const cv::Mat image = read_png(f.radar_file);
   if (image.type() != CV_8UC1 || image.rows != grid.size_px || image.cols != grid.size_px)
-    metrics::throw_input_error(f.radar_file.string(), 0,
-                               "expected an 8-bit gray " + std::to_string(grid.size_px) + " x " +
-                                   std::to_string(grid.size_px) + " cartesian radar image, got " +
-                                   std::to_string(image.rows) + " x " + std::to_string(image.cols) +
-                                   " with " + std::to_string(image.channels()) + " channel(s)");
+    base::throw_input_error(f.radar_file.string(), 0,
+                            "expected an 8-bit gray " + std::to_string(grid.size_px) + " x " +
+                                std::to_string(grid.size_px) + " cartesian radar image, got " +
+                                std::to_string(image.rows) + " x " + std::to_string(image.cols) +
+                                " with " + std::to_string(image.channels()) + " channel(s)");
   return image;
 }
 
@@ -305,7 +306,7 @@ SequenceDescription describe_release_sequence(const fs::path& release_root,
   d.layout = "release";
   const bool robotcar = seq->group == "RobotCar";
   d.sensor = robotcar ? "cts350x" : "cir204h";
-  d.range_res_m = robotcar ? cts350x().range_res_m : cir204h().range_res_m;
+  d.range_res_m = robotcar ? core::cts350x().range_res_m : core::cir204h().range_res_m;
   d.map = map_json;
   d.data_dir = fs::absolute(release_root).lexically_normal().string();
   d.gt_file = seq->gt;

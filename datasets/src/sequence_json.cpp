@@ -2,8 +2,9 @@
 #include <fstream>
 #include <set>
 
+#include "rall/base/atomic_write.hpp"
+#include "rall/base/input_error.hpp"
 #include "rall/datasets/sequence.hpp"
-#include "rall/metrics/input_error.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 
 namespace rall::datasets {
@@ -22,7 +23,7 @@ class Reader {
     if (!j.is_object()) fail("", "expected a JSON object");
   }
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    metrics::throw_input_error(source_, 0, (key.empty() ? "" : "key '" + key + "': ") + what);
+    base::throw_input_error(source_, 0, (key.empty() ? "" : "key '" + key + "': ") + what);
   }
   const nlohmann::json* find(const std::string& key, bool required) {
     seen_.insert(key);
@@ -166,23 +167,24 @@ SequenceDescription sequence_description_from_json(const nlohmann::json& j,
 SequenceDescription read_sequence_json(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in)
-    metrics::throw_input_error(path.string(), 0,
-                               "cannot open (a sequence folder needs sequence.json)");
+    base::throw_input_error(path.string(), 0,
+                            "cannot open (a sequence folder needs sequence.json)");
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
   } catch (const nlohmann::json::parse_error& e) {
-    metrics::throw_input_error(path.string(), 0, std::string("not valid JSON: ") + e.what());
+    base::throw_input_error(path.string(), 0, std::string("not valid JSON: ") + e.what());
   }
   return sequence_description_from_json(j, path.string());
 }
 
 void write_sequence_json(const std::filesystem::path& path, const SequenceDescription& d) {
-  metrics::write_text_atomically(path, to_json(d).dump(2) + "\n");
+  base::write_text_atomically(path, to_json(d).dump(2) + "\n");
 }
 
-RadarSensor sensor_of(const SequenceDescription& d) {
-  RadarSensor s = d.sensor == "cir204h" ? cir204h(d.range_res_m) : cts350x(d.range_res_m);
+core::RadarSensor sensor_of(const SequenceDescription& d) {
+  core::RadarSensor s =
+      d.sensor == "cir204h" ? core::cir204h(d.range_res_m) : core::cts350x(d.range_res_m);
   s.azimuth_ccw = d.azimuth_ccw;
   return s;
 }

@@ -7,15 +7,16 @@
 #include <stdexcept>
 #include <thread>
 
+#include "rall/base/atomic_write.hpp"
+#include "rall/base/input_error.hpp"
 #include "rall/core/map_info.hpp"
 #include "rall/datasets/mulran_radar.hpp"
 #include "rall/datasets/png_file.hpp"
 #include "rall/datasets/pose_file.hpp"
 #include "rall/datasets/robotcar_radar.hpp"
 #include "rall/datasets/sequence.hpp"
-#include "rall/datasets/sim_world.hpp"
-#include "rall/metrics/input_error.hpp"
 #include "rall/metrics/trajectory_io.hpp"
+#include "rall/sim/sim_world.hpp"
 
 namespace rall::datasets {
 
@@ -61,8 +62,8 @@ void write_robotcar_side_files(const SimulationRequest& r, const fs::path& dir) 
            "," + std::to_string(prev_us) + "\n";
   }
   fs::create_directories(dir / "gt");
-  metrics::write_text_atomically(dir / "radar.timestamps", stamps);
-  metrics::write_text_atomically(dir / "gt/radar_odometry.csv", csv);
+  base::write_text_atomically(dir / "radar.timestamps", stamps);
+  base::write_text_atomically(dir / "gt/radar_odometry.csv", csv);
 }
 
 void write_mulran_side_files(const SimulationRequest& r, const fs::path& dir) {
@@ -77,7 +78,7 @@ void write_mulran_side_files(const SimulationRequest& r, const fs::path& dir) {
                   p.x + kSimUtmEasting, s, c, p.y + kSimUtmNorthing);
     csv += std::to_string(stamp) + buf;
   }
-  metrics::write_text_atomically(dir / "global_pose.csv", csv);
+  base::write_text_atomically(dir / "global_pose.csv", csv);
 }
 
 SequenceDescription describe(const SimulationRequest& r) {
@@ -119,19 +120,20 @@ cv::Mat load_vegetation_mask(const fs::path& png, const cv::Mat& map) {
   if (png.empty()) return {};
   const cv::Mat mask = read_png(png);
   if (mask.type() != CV_8UC1 || mask.size() != map.size())
-    metrics::throw_input_error(png.string(), 0,
-                               "expected an 8-bit gray vegetation mask of the map's size " +
-                                   std::to_string(map.cols) + " x " + std::to_string(map.rows) +
-                                   ", got " + std::to_string(mask.cols) + " x " +
-                                   std::to_string(mask.rows));
+    base::throw_input_error(png.string(), 0,
+                            "expected an 8-bit gray vegetation mask of the map's size " +
+                                std::to_string(map.cols) + " x " + std::to_string(map.rows) +
+                                ", got " + std::to_string(mask.cols) + " x " +
+                                std::to_string(mask.rows));
   return mask;
 }
 
-PolarScan render_as_written(const RadarSimulator& simulator, int route_frame,
-                            const core::Pose2& pose, double period_s, const std::string& layout) {
-  const RadarSensor& sensor = simulator.sensor();
+core::PolarScan render_as_written(const sim::RadarSimulator& simulator, int route_frame,
+                                  const core::Pose2& pose, double period_s,
+                                  const std::string& layout) {
+  const core::RadarSensor& sensor = simulator.sensor();
   const int64_t first_ns = first_azimuth_ns(route_frame, period_s);
-  PolarScan scan = simulator.render(route_frame, pose, route_frame * period_s, first_ns);
+  core::PolarScan scan = simulator.render(route_frame, pose, route_frame * period_s, first_ns);
   if (layout == "mulran") {
     scan.stamp_ns = last_azimuth_ns(first_ns, sensor.azimuths);
     scan.azimuth_stamps_ns.clear();
@@ -158,8 +160,8 @@ SimulationSummary write_simulated_sequence(const SimulationRequest& r, const fs:
   core::MapInfo info = core::read_map_json(r.map_json);
   const cv::Mat map = core::load_map_image(info);
   const cv::Mat vegetation = load_vegetation_mask(r.vegetation_png, map);
-  const SimWorld world(map, info, r.route, r.params, r.seed, vegetation);
-  const RadarSimulator simulator(world, r.sensor, r.params, r.seed);
+  const sim::SimWorld world(map, info, r.route, r.params, r.seed, vegetation);
+  const sim::RadarSimulator simulator(world, r.sensor, r.params, r.seed);
 
   SimulationSummary summary;
   summary.dir = dir;
@@ -170,7 +172,7 @@ SimulationSummary write_simulated_sequence(const SimulationRequest& r, const fs:
       const fs::path path =
           scan_path(dir, r.layout, first_azimuth_ns(f, r.params.frame_period_s), r.sensor.azimuths);
       if (!fs::exists(path)) {
-        const PolarScan scan =
+        const core::PolarScan scan =
             render_as_written(simulator, f, r.route[f], r.params.frame_period_s, r.layout);
         if (r.layout == "robotcar")
           write_robotcar_scan(path, scan, r.sensor.encoder_size);

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "rall/metrics/input_error.hpp"
+#include "rall/base/input_error.hpp"
 
 namespace rall::metrics::detail {
 
@@ -13,7 +13,7 @@ namespace {
 
 std::string read_all(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input_error(path.string(), 0, "cannot open file (missing or unreadable)");
+  if (!in) base::throw_input_error(path.string(), 0, "cannot open file (missing or unreadable)");
   std::ostringstream buffer;
   buffer << in.rdbuf();
   return buffer.str();
@@ -50,28 +50,28 @@ std::vector<NumberRow> read_number_rows(const std::filesystem::path& path) {
       if (*first == '+') ++first;  // from_chars rejects a leading '+'
       const auto [ptr, ec] = std::from_chars(first, p, value);
       if (ec != std::errc() || ptr != p) {
-        throw_input_error(path.string(), line_no,
-                          "expected a number, found '" + std::string(token, p) + "'");
+        base::throw_input_error(path.string(), line_no,
+                                "expected a number, found '" + std::string(token, p) + "'");
       }
       if (!std::isfinite(value)) {
-        throw_input_error(path.string(), line_no,
-                          "non-finite value '" + std::string(token, p) + "' (NaN or inf)");
+        base::throw_input_error(path.string(), line_no,
+                                "non-finite value '" + std::string(token, p) + "' (NaN or inf)");
       }
       row.values.push_back(value);
       while (p < line_end && is_space(*p)) ++p;
     }
     rows.push_back(std::move(row));
   }
-  if (rows.empty()) throw_input_error(path.string(), 0, "file holds no data lines");
+  if (rows.empty()) base::throw_input_error(path.string(), 0, "file holds no data lines");
   return rows;
 }
 
 void require_columns(const std::filesystem::path& path, const NumberRow& row, std::size_t expected,
                      const std::string& what) {
   if (row.values.size() != expected) {
-    throw_input_error(path.string(), row.line,
-                      "expected " + std::to_string(expected) + " numbers (" + what + "), found " +
-                          std::to_string(row.values.size()));
+    base::throw_input_error(path.string(), row.line,
+                            "expected " + std::to_string(expected) + " numbers (" + what +
+                                "), found " + std::to_string(row.values.size()));
   }
 }
 

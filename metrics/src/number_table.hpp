@@ -12,8 +12,9 @@ struct NumberRow {
   std::vector<double> values;  // finite numbers only
 };
 
-// Reads every non-blank, non-comment ('#') line. Throws InputError naming file:line on a token
-// that is not a number or on NaN/inf. Missing or unreadable file: InputError naming the file.
+// Reads every non-blank, non-comment ('#') line. Throws base::InputError naming file:line on a
+// token that is not a number or on NaN/inf. Missing or unreadable file: base::InputError naming the
+// file.
 std::vector<NumberRow> read_number_rows(const std::filesystem::path& path);
 
 // Throws unless the row has exactly `expected` values; `what` describes the layout.

@@ -7,7 +7,8 @@
 #include <system_error>
 
 #include "number_table.hpp"
-#include "rall/metrics/input_error.hpp"
+#include "rall/base/atomic_write.hpp"
+#include "rall/base/input_error.hpp"
 
 namespace rall::metrics {
 
@@ -43,10 +44,11 @@ TrajectoryFormat detect_trajectory_format(const std::filesystem::path& path) {
   const std::size_t columns = rows.front().values.size();
   if (columns == 12) return TrajectoryFormat::kKitti;
   if (columns == 8) return TrajectoryFormat::kTum;
-  throw_input_error(path.string(), rows.front().line,
-                    std::to_string(columns) +
-                        " columns do not identify a format (12 = kitti, 8 = tum); pass --format "
-                        "rall (x y theta) or rall-rel (dx dy dtheta)");
+  base::throw_input_error(
+      path.string(), rows.front().line,
+      std::to_string(columns) +
+          " columns do not identify a format (12 = kitti, 8 = tum); pass --format "
+          "rall (x y theta) or rall-rel (dx dy dtheta)");
 }
 
 namespace {
@@ -64,7 +66,7 @@ Pose3 tum_pose(const std::filesystem::path& path, const NumberRow& row) {
   const auto& v = row.values;
   Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);  // file order qx qy qz qw
   const double norm = q.norm();
-  if (norm < 1e-9) throw_input_error(path.string(), row.line, "quaternion has zero norm");
+  if (norm < 1e-9) base::throw_input_error(path.string(), row.line, "quaternion has zero norm");
   q.normalize();
   Pose3 pose = Pose3::Identity();
   pose.linear() = q.toRotationMatrix();
@@ -124,7 +126,7 @@ std::vector<Cov3> read_covariances(const std::filesystem::path& path) {
     Cov3 c;
     for (int i = 0; i < 9; ++i) c(i / 3, i % 3) = row.values[static_cast<std::size_t>(i)];
     if (!c.isApprox(c.transpose(), 1e-9)) {
-      throw_input_error(path.string(), row.line, "covariance is not symmetric");
+      base::throw_input_error(path.string(), row.line, "covariance is not symmetric");
     }
     covariances.push_back(c);
   }
@@ -145,19 +147,6 @@ Trajectory integrate_odometry(const Pose3& start, const std::vector<OdometryStep
     trajectory.poses.push_back(pose_from_xytheta(x, y, theta));
   }
   return trajectory;
-}
-
-void write_text_atomically(const std::filesystem::path& path, const std::string& content) {
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    out << content;
-    out.flush();
-    if (!out) throw std::runtime_error("write failed for " + tmp.string());
-  }
-  std::filesystem::rename(tmp, path);
 }
 
 namespace {
@@ -212,7 +201,7 @@ void write_trajectory(const std::filesystem::path& path, const Trajectory& traje
       }
     }
   }
-  write_text_atomically(path, out);
+  base::write_text_atomically(path, out);
 }
 
 void write_covariances(const std::filesystem::path& path, const std::vector<Cov3>& covariances) {
@@ -222,7 +211,7 @@ void write_covariances(const std::filesystem::path& path, const std::vector<Cov3
     append_numbers(
         out, {c(0, 0), c(0, 1), c(0, 2), c(1, 0), c(1, 1), c(1, 2), c(2, 0), c(2, 1), c(2, 2)});
   }
-  write_text_atomically(path, out);
+  base::write_text_atomically(path, out);
 }
 
 double seconds_per_stamp_unit(const std::string& unit) {
@@ -235,7 +224,7 @@ double seconds_per_stamp_unit(const std::string& unit) {
 
 std::vector<double> read_stamps_file(const std::filesystem::path& path, double seconds_per_unit) {
   std::ifstream in(path);
-  if (!in) throw_input_error(path.string(), 0, "cannot open the stamps file");
+  if (!in) base::throw_input_error(path.string(), 0, "cannot open the stamps file");
   std::vector<double> stamps;
   std::string line;
   for (std::size_t number = 1; std::getline(in, line); ++number) {
@@ -244,7 +233,7 @@ std::vector<double> read_stamps_file(const std::filesystem::path& path, double s
     std::istringstream fields(line);
     double stamp = 0.0;
     if (!(fields >> stamp) || !std::isfinite(stamp))
-      throw_input_error(path.string(), number, "expected a stamp as the first number");
+      base::throw_input_error(path.string(), number, "expected a stamp as the first number");
     stamps.push_back(stamp * seconds_per_unit);
   }
   return stamps;
@@ -254,9 +243,9 @@ void attach_stamps(Trajectory& trajectory, const std::filesystem::path& path,
                    double seconds_per_unit) {
   std::vector<double> stamps = read_stamps_file(path, seconds_per_unit);
   if (stamps.size() != trajectory.size())
-    throw_input_error(path.string(), 0,
-                      std::to_string(stamps.size()) + " stamps for " +
-                          std::to_string(trajectory.size()) + " poses");
+    base::throw_input_error(path.string(), 0,
+                            std::to_string(stamps.size()) + " stamps for " +
+                                std::to_string(trajectory.size()) + " poses");
   trajectory.stamps_s = std::move(stamps);
 }
 

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "rall/core/nn/kalman_filter.hpp"
+#include "rall/core/filter/kalman_filter.hpp"
 #include "rall/core/pose2.hpp"
 
 namespace {

@@ -9,6 +9,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "polar_sweep.hpp"
 #include "rall/core/odometry/icp.hpp"
 #include "rall/core/odometry/radar_features.hpp"
 
@@ -34,7 +35,7 @@ TEST(RadarFeatures, PeaksLandAtBinCentresOnTheConfiguredSide) {
   core::RadarFeatureParams params;
   params.grid_size_m = 0.0;
   for (bool ccw : {false, true}) {
-    const core::RadarSweepView view{&image, &azimuths, res, ccw};
+    const core::PolarScan view = test::polar_sweep(image, azimuths, res, ccw);
     const core::RadarFeatures f = core::extract_radar_features(view, params);
     ASSERT_EQ(f.points.size(), 2u);
     const double side = ccw ? 1.0 : -1.0;  // clockwise: azimuth 90 deg is body right (y < 0)
@@ -44,7 +45,7 @@ TEST(RadarFeatures, PeaksLandAtBinCentresOnTheConfiguredSide) {
     EXPECT_NEAR(f.sweep_fraction[0], 100.5 / rows, 1e-6);
   }
   params.max_points_per_azimuth = 1;
-  const core::RadarSweepView view{&image, &azimuths, res, false};
+  const core::PolarScan view = test::polar_sweep(image, azimuths, res, false);
   EXPECT_EQ(core::extract_radar_features(view, params).points.size(), 1u);
   params.min_intensity = 201;
   EXPECT_TRUE(core::extract_radar_features(view, params).points.empty());
@@ -53,7 +54,7 @@ TEST(RadarFeatures, PeaksLandAtBinCentresOnTheConfiguredSide) {
 TEST(RadarFeatures, RejectsMismatchedInput) {
   cv::Mat image(4, 10, CV_8UC1, cv::Scalar(0));
   std::vector<double> azimuths(3, 0.0);
-  const core::RadarSweepView view{&image, &azimuths, 0.05, false};
+  const core::PolarScan view = test::polar_sweep(image, azimuths, 0.05, false);
   EXPECT_THROW(core::extract_radar_features(view), std::invalid_argument);
   core::RadarFeatureParams bad;
   bad.max_range_m = bad.min_range_m;

@@ -1,5 +1,6 @@
 // Pose tracking end to end on a synthetic map with the MAD measurement: the sub-volume lattice
-// of the large-offset search, the search itself, tracking, and recovery from a kidnapping.
+// of the large-offset search, the search itself, tracking, recovery from a kidnapping, and the
+// whole-sequence loop (track_sequence).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include "rall/core/model_inputs.hpp"
 #include "rall/core/tracking/offset_search.hpp"
 #include "rall/core/tracking/pose_tracker.hpp"
+#include "rall/core/tracking/track_sequence.hpp"
 
 using namespace rall::core;
 
@@ -71,7 +73,7 @@ TEST(PoseTracker, RecoversFromAKidnapping) {
   const ModelConfig c = tracking_config();
   const auto mad = make_mad_measurement(c, 1);
   PoseTrackerParams params;
-  params.filter = "kf";
+  params.filter = TrackingFilter::kKalman;
   params.lost_std_fraction = 0.8;  // the kidnapped MAD volume goes flat; NIS alone misses it
   PoseTracker tracker(params, mad.get(),
                       [&](const Pose2& p) { return model_map_crop(m.image, m.info, p, c); });
@@ -118,12 +120,85 @@ TEST(PoseTracker, WithoutRecoveryAKidnappedFilterStaysLost) {
 }
 
 TEST(PoseTracker, RejectsAnUnknownFilterOrAMissingModel) {
-  PoseTrackerParams unknown;
-  unknown.filter = "ukf";
-  EXPECT_THROW(PoseTracker(unknown, nullptr, nullptr), std::invalid_argument);
+  EXPECT_THROW(tracking_filter_from_name("ukf"), std::invalid_argument);
+  for (const char* name : {"kf", "mcl", "ro"})
+    EXPECT_EQ(tracking_filter_name(tracking_filter_from_name(name)), name);
   PoseTrackerParams kf;
   EXPECT_THROW(PoseTracker(kf, nullptr, nullptr), std::invalid_argument);
   PoseTrackerParams ro;
-  ro.filter = "ro";
+  ro.filter = TrackingFilter::kOdometryOnly;
   EXPECT_NO_THROW(PoseTracker(ro, nullptr, nullptr));
+}
+
+namespace {
+
+// The block map as a sequence: frame f's scan is the map seen from route(f) (its stamp carries
+// the frame), the recorded odometry is the route's own steps.
+class BlockMapSource : public TrackingSource {
+ public:
+  BlockMapSource(const BlockMap& map, const ModelConfig& config) : map_(map), config_(config) {}
+  PolarScan scan(int frame) override {
+    PolarScan s;
+    s.stamp_ns = frame;
+    return s;
+  }
+  Pose2 ground_truth(int frame) const override { return route(frame); }
+  Pose2 recorded_step(int frame) const override { return between(route(frame - 1), route(frame)); }
+  cv::Mat model_scan(const PolarScan& scan) override {
+    return map_crop(route(static_cast<int>(scan.stamp_ns)));
+  }
+  cv::Mat map_crop(const Pose2& pose) const override {
+    return model_map_crop(map_.image, map_.info, pose, config_);
+  }
+
+ private:
+  const BlockMap& map_;
+  ModelConfig config_;
+};
+
+}  // namespace
+
+TEST(TrackSequence, RecordsEveryFrameAndRecoversFromTheKidnappingItIsAskedFor) {
+  const BlockMap m;
+  const ModelConfig c = tracking_config();
+  const auto mad = make_mad_measurement(c, 1);
+  BlockMapSource source(m, c);
+  TrackSequenceOptions options;
+  options.first_frame = 2;
+  options.end_frame = 26;
+  options.odometry = OdometrySource::kRecorded;
+  options.tracker.lost_std_fraction = 0.8;
+  options.kidnap_frame = 10;
+  options.kidnap = {15.0, 0.0, 10.0 * kDeg};
+  const TrackRecord r = track_sequence(options, source, mad.get(), nullptr);
+  ASSERT_EQ(r.estimates.size(), 24u);
+  ASSERT_EQ(r.covariances.size(), 24u);
+  ASSERT_EQ(r.timings.size(), 24u);
+  EXPECT_EQ(r.nis.size(), 24u);
+  for (int k = 0; k < 24; ++k) EXPECT_EQ(r.gt[k].x, route(k + 2).x);
+  for (int f = 2; f < 10; ++f) EXPECT_LT(distance(r.estimates[f - 2], route(f)), 1.0) << f;
+  ASSERT_FALSE(r.recoveries.empty());
+  EXPECT_GE(r.recoveries.front(), 10);
+  EXPECT_LT(distance(r.estimates.back(), route(25)), 1.0);
+}
+
+TEST(TrackSequence, OdometryAloneIsTheRecordedStepsComposed) {
+  const BlockMap m;
+  const ModelConfig c = tracking_config();
+  BlockMapSource source(m, c);
+  TrackSequenceOptions options;
+  options.first_frame = 0;
+  options.end_frame = 12;
+  options.odometry = OdometrySource::kRecorded;
+  options.tracker.filter = TrackingFilter::kOdometryOnly;
+  const TrackRecord r = track_sequence(options, source, nullptr, nullptr);
+  ASSERT_EQ(r.estimates.size(), 12u);
+  EXPECT_TRUE(r.nis.empty());
+  Pose2 dead_reckoned = route(0);
+  for (int f = 0; f < 12; ++f) {
+    if (f > 0) dead_reckoned = compose(dead_reckoned, source.recorded_step(f));
+    EXPECT_NEAR(r.estimates[f].x, dead_reckoned.x, 1e-9) << f;
+    EXPECT_NEAR(r.estimates[f].theta, dead_reckoned.theta, 1e-12) << f;
+  }
+  EXPECT_THROW(odometry_source_from_name("gps"), std::invalid_argument);
 }

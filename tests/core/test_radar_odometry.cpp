@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "polar_sweep.hpp"
 #include "rall/core/odometry/icp.hpp"
 #include "rall/core/odometry/radar_features.hpp"
 #include "rall/core/odometry/radar_odometry.hpp"
@@ -128,7 +129,7 @@ TEST_P(SyntheticMotion, ConstantVelocityStepsAreRecovered) {
   for (int k = 0; k < 3; ++k) {
     std::vector<double> azimuths;
     const cv::Mat image = render_sweep(world, c.sensor, mid, step, c.ccw, azimuths, 11 + k);
-    const core::RadarSweepView view{&image, &azimuths, c.sensor.res_m, c.ccw};
+    const core::PolarScan view = test::polar_sweep(image, azimuths, c.sensor.res_m, c.ccw);
     const core::OdometryStep out = odometry.process(view);
     if (k == 0) {
       EXPECT_EQ(out.status, core::OdometryStatus::kFirstFrame);
@@ -155,7 +156,7 @@ INSTANTIATE_TEST_SUITE_P(BothSensorsBothDirections, SyntheticMotion,
 // The real RobotCar sample.
 
 struct RealSample {
-  std::vector<datasets::PolarScan> scans;
+  std::vector<core::PolarScan> scans;
   std::vector<Pose2> gt_steps;  // project frame
 };
 
@@ -187,7 +188,8 @@ RunErrors run_sample(const RealSample& sample, bool ccw) {
   RunErrors e;
   for (std::size_t i = 0; i < sample.scans.size(); ++i) {
     const auto& scan = sample.scans[i];
-    const core::RadarSweepView view{&scan.intensities, &scan.azimuths_rad, scan.range_res_m, ccw};
+    core::PolarScan view = scan;
+    view.azimuth_ccw = ccw;
     const core::OdometryStep out = odometry.process(view);
     if (i == 0) continue;
     EXPECT_EQ(out.status, core::OdometryStatus::kOk) << "step " << i - 1;
@@ -265,7 +267,7 @@ TEST(RealRobotCar, FlippedAzimuthIsClearlyWorse) {
 // scene turned clockwise, so the sensor turned counter-clockwise: a positive step theta.
 TEST(RealMulRan, RowsMovedLaterAreACounterClockwiseTurn) {
   RALL_REQUIRE_SHARED_DATA(ray, "mulran-sample/ray/1564718976161407002.csv");
-  const datasets::PolarScan scan = datasets::read_mulran_ray_csv(ray);
+  const core::PolarScan scan = datasets::read_mulran_ray_csv(ray);
   const int k = 4;
   cv::Mat turned(scan.intensities.size(), CV_8UC1);
   for (int i = 0; i < scan.intensities.rows; ++i)
@@ -275,9 +277,10 @@ TEST(RealMulRan, RowsMovedLaterAreACounterClockwiseTurn) {
   params.motion_compensation = false;  // the turn happened between the sweeps, not during
   for (bool ccw : {false, true}) {
     core::RadarOdometry odometry(params);
-    const auto first = odometry.process({&scan.intensities, &scan.azimuths_rad, 0.05952, ccw});
+    const auto first =
+        odometry.process(test::polar_sweep(scan.intensities, scan.azimuths_rad, 0.05952, ccw));
     EXPECT_GT(first.features, 300);
-    const auto out = odometry.process({&turned, &scan.azimuths_rad, 0.05952, ccw});
+    const auto out = odometry.process(test::polar_sweep(turned, scan.azimuths_rad, 0.05952, ccw));
     ASSERT_EQ(out.status, core::OdometryStatus::kOk);
     EXPECT_NEAR(out.step.theta, ccw ? -expected : expected, 0.05 * kDeg) << "ccw " << ccw;
     EXPECT_NEAR(out.step.x, 0.0, 0.02);
@@ -289,7 +292,7 @@ TEST(RadarOdometry, AStandingSensorStaysPutWithoutNewKeyframes) {
   const auto world = synthetic_world();
   std::vector<double> azimuths;
   const cv::Mat image = render_sweep(world, kCts350x, {}, {}, false, azimuths, 5);
-  const core::RadarSweepView view{&image, &azimuths, kCts350x.res_m, false};
+  const core::PolarScan view = test::polar_sweep(image, azimuths, kCts350x.res_m, false);
   core::RadarOdometry odometry;
   EXPECT_TRUE(odometry.process(view).keyframe);
   for (int k = 0; k < 4; ++k) {
@@ -312,12 +315,13 @@ TEST(RadarOdometry, AnEmptySweepFailsWithThePredictionAndTheFallbackCovariance) 
   for (int k = 0; k < 3; ++k, mid = core::compose(mid, step)) {
     std::vector<double> azimuths;
     const cv::Mat image = render_sweep(world, kCir204h, mid, step, false, azimuths, 20 + k);
-    odometry.process({&image, &azimuths, kCir204h.res_m, false});
+    odometry.process(test::polar_sweep(image, azimuths, kCir204h.res_m, false));
   }
   cv::Mat blank(kCir204h.azimuths, kCir204h.bins, CV_8UC1, cv::Scalar(0));
   std::vector<double> azimuths(kCir204h.azimuths, 0.0);
   for (int i = 0; i < kCir204h.azimuths; ++i) azimuths[i] = 2.0 * kPi * i / kCir204h.azimuths;
-  const core::OdometryStep out = odometry.process({&blank, &azimuths, kCir204h.res_m, false});
+  const core::OdometryStep out =
+      odometry.process(test::polar_sweep(blank, azimuths, kCir204h.res_m, false));
   EXPECT_EQ(out.status, core::OdometryStatus::kFailed);
   EXPECT_EQ(out.features, 0);
   EXPECT_NEAR(out.step.x, step.x, 0.03);  // the constant-velocity prediction

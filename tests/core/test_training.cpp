@@ -9,8 +9,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "block_map.hpp"
+#include "rall/core/filter/kalman_tracker.hpp"
 #include "rall/core/model_inputs.hpp"
-#include "rall/core/tracking/kalman_tracker.hpp"
 #include "rall/core/tracking/measurement_model.hpp"
 #include "rall/core/training/trainer.hpp"
 

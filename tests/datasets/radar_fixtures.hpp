@@ -13,7 +13,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "rall/datasets/radar_scan.hpp"
+#include "rall/core/radar/polar_scan.hpp"
 
 namespace rall::test {
 
@@ -64,9 +64,9 @@ inline cv::Mat make_robotcar_raw(int rows, int bins, int64_t first_stamp_us, int
 }
 
 // A polar scan with `rows` uniform azimuths i / rows * 2 pi and all-zero intensities.
-inline datasets::PolarScan make_uniform_scan(int rows, int bins, double range_res_m,
-                                             bool azimuth_ccw = false) {
-  datasets::PolarScan scan;
+inline core::PolarScan make_uniform_scan(int rows, int bins, double range_res_m,
+                                         bool azimuth_ccw = false) {
+  core::PolarScan scan;
   scan.intensities = cv::Mat::zeros(rows, bins, CV_8UC1);
   scan.range_res_m = range_res_m;
   scan.azimuth_ccw = azimuth_ccw;

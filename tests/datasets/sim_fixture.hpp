@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "rall/core/map_info.hpp"
+#include "rall/core/png_write.hpp"
 #include "rall/datasets/png_file.hpp"
 
 namespace rall::test {
@@ -36,7 +37,7 @@ inline SimFixture make_sim_fixture(const std::filesystem::path& dir, int frames 
   cv::line(f.map, cell(-50, -8), cell(130, -8), 255, 1);
   cv::rectangle(f.map, cell(36, 24), cell(44, 16), 255, 1);
   f.info.image = dir / "map.png";
-  datasets::write_png_atomically(f.info.image, f.map);
+  core::write_png_atomically(f.info.image, f.map);
   f.map_json = dir / "map.json";
   core::write_map_json(f.map_json, f.info);
   for (int i = 0; i < frames; ++i) f.route.push_back({2.0 * i, 0.0, 0.0});

@@ -31,7 +31,7 @@ double zncc(const cv::Mat& a, const cv::Mat& b) {
 }
 
 // The scan without its noise floor, blurred so a metre of misalignment still correlates.
-cv::Mat radar_image(datasets::PolarScan scan, bool azimuth_ccw, double floor) {
+cv::Mat radar_image(core::PolarScan scan, bool azimuth_ccw, double floor) {
   scan.azimuth_ccw = azimuth_ccw;
   datasets::CartesianGrid grid;
   grid.size_px = kSize;
@@ -67,7 +67,7 @@ core::Pose2 gt_pose(const std::filesystem::path& file, int line) {
 TEST(AzimuthDirection, MulRanSampleOverlaysTheDccMapClockwise) {
   RALL_REQUIRE_SHARED_DATA(ray, "mulran-sample/ray/1564718976161407002.csv");
   RALL_REQUIRE_SHARED_DATA(release, "rall-official");
-  const datasets::PolarScan scan = datasets::read_mulran_ray_csv(ray);
+  const core::PolarScan scan = datasets::read_mulran_ray_csv(ray);
   ASSERT_FALSE(scan.azimuth_ccw);
   // DCC-01 GT frame 0 moved by the offset the search found (-4 m, 0 m, -4.5 deg).
   const core::Pose2 pose = core::compose(gt_pose(release / "gt_poses/MulRan/pose_dcc_01.txt", 0),
@@ -84,7 +84,7 @@ TEST(AzimuthDirection, MulRanSampleOverlaysTheDccMapClockwise) {
 TEST(AzimuthDirection, RobotCarSampleOverlaysTheOxfordMapClockwise) {
   RALL_REQUIRE_SHARED_DATA(scan_png, "robotcar-sample/radar/1547131046353776.png");
   RALL_REQUIRE_SHARED_DATA(release, "rall-official");
-  const datasets::PolarScan scan = datasets::read_robotcar_scan(scan_png);
+  const core::PolarScan scan = datasets::read_robotcar_scan(scan_png);
   ASSERT_FALSE(scan.azimuth_ccw);
   const core::Pose2 pose = gt_pose(release / "gt_poses/RobotCar/pose_xy_02.txt", 4379);
   const cv::Mat map = map_image(release / "maps/oxford_laser_map.png", -800, 1500, pose);

@@ -10,15 +10,15 @@
 
 #include "lidar_fixtures.hpp"
 #include "radar_fixtures.hpp"
+#include "rall/base/input_error.hpp"
 #include "rall/datasets/lidar_cloud_io.hpp"
 #include "rall/datasets/lidar_map_builder.hpp"
-#include "rall/metrics/input_error.hpp"
 
 namespace {
 
 using namespace rall::datasets;
+using rall::base::InputError;
 using rall::core::Pose2;
-using rall::metrics::InputError;
 using rall::test::cloud_of;
 using rall::test::ScratchDir;
 using rall::test::write_text;

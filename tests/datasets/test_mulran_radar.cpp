@@ -6,10 +6,10 @@
 #include <sstream>
 
 #include "radar_fixtures.hpp"
+#include "rall/base/input_error.hpp"
 #include "rall/datasets/mulran_global_pose.hpp"
 #include "rall/datasets/mulran_radar.hpp"
 #include "rall/datasets/radar_file.hpp"
-#include "rall/metrics/input_error.hpp"
 #include "shared_data.hpp"
 
 namespace {
@@ -20,7 +20,7 @@ constexpr const char* kRaySample = "mulran-sample/ray/1564718976161407002.csv";
 
 TEST(MulRanRadar, RaySampleIsOneSweep) {
   RALL_REQUIRE_SHARED_DATA(path, kRaySample);
-  const PolarScan scan = read_mulran_ray_csv(path);
+  const rall::core::PolarScan scan = read_mulran_ray_csv(path);
   ASSERT_EQ(scan.azimuth_count(), 400);
   ASSERT_EQ(scan.bin_count(), 3360);
   EXPECT_DOUBLE_EQ(scan.range_res_m, 0.05952);
@@ -40,7 +40,7 @@ TEST(MulRanRadar, RaySampleIsOneSweep) {
 
 TEST(MulRanRadar, RayIntensitiesMatchTheTextOfALine) {
   RALL_REQUIRE_SHARED_DATA(path, kRaySample);
-  const PolarScan scan = read_mulran_ray_csv(path);
+  const rall::core::PolarScan scan = read_mulran_ray_csv(path);
   std::ifstream in(path);
   std::string line;
   for (int i = 0; i <= 217; ++i) std::getline(in, line);
@@ -59,7 +59,7 @@ TEST(MulRanRadar, RayIntensitiesMatchTheTextOfALine) {
 TEST(MulRanRadar, PolarPngBuiltFromTheRaySampleReadsBackEqual) {
   RALL_REQUIRE_SHARED_DATA(path, kRaySample);
   rall::test::ScratchDir tmp;
-  const PolarScan ray = read_mulran_ray_csv(path);
+  const rall::core::PolarScan ray = read_mulran_ray_csv(path);
   const auto png = tmp / "1564718976161407002.png";
   write_mulran_polar_png(png, ray);
 
@@ -69,7 +69,7 @@ TEST(MulRanRadar, PolarPngBuiltFromTheRaySampleReadsBackEqual) {
   EXPECT_EQ(stored.at<uint8_t>(1000, 217), ray.intensities.at<uint8_t>(217, 1000));
   EXPECT_EQ(detect_radar_format(png), RadarFormat::kMulRanPolar);
 
-  const PolarScan polar = read_mulran_polar_png(png);
+  const rall::core::PolarScan polar = read_mulran_polar_png(png);
   EXPECT_EQ(polar.stamp_ns, ray.stamp_ns);
   ASSERT_EQ(polar.intensities.size(), ray.intensities.size());
   EXPECT_EQ(cv::countNonZero(polar.intensities != ray.intensities), 0);
@@ -105,7 +105,7 @@ TEST(MulRanGlobalPose, SubtractsTheUtmOriginInDoublePrecision) {
   try {
     read_mulran_global_pose(tmp / "bad.csv");
     FAIL() << "a 11-field line was accepted";
-  } catch (const rall::metrics::InputError& e) {
+  } catch (const rall::base::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.csv:1"), std::string::npos) << e.what();
   }
 }

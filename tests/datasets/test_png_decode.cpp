@@ -8,14 +8,15 @@
 #include <random>
 
 #include "radar_fixtures.hpp"
+#include "rall/base/input_error.hpp"
+#include "rall/core/png_write.hpp"
 #include "rall/datasets/png_file.hpp"
-#include "rall/metrics/input_error.hpp"
 #include "shared_data.hpp"
 
 namespace {
 
 using namespace rall::datasets;
-using rall::metrics::InputError;
+using rall::base::InputError;
 
 void put_be32(std::vector<uint8_t>& out, uint32_t v) {
   for (int shift = 24; shift >= 0; shift -= 8) out.push_back(static_cast<uint8_t>(v >> shift));
@@ -130,7 +131,7 @@ TEST(PngDecode, OtherPngKindsGoThroughOpenCv) {
   cv::randu(color, 0, 255);
   for (const cv::Mat& image : {gray16, color}) {
     const auto path = dir / "other.png";
-    write_png_atomically(path, image);
+    rall::core::write_png_atomically(path, image);
     EXPECT_TRUE(same(read_png(path), image));
   }
 }

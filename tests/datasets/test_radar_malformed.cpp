@@ -6,18 +6,19 @@
 #include <sstream>
 
 #include "radar_fixtures.hpp"
+#include "rall/base/input_error.hpp"
+#include "rall/core/png_write.hpp"
 #include "rall/datasets/mulran_radar.hpp"
 #include "rall/datasets/png_file.hpp"
 #include "rall/datasets/radar_file.hpp"
 #include "rall/datasets/robotcar_odometry.hpp"
 #include "rall/datasets/robotcar_radar.hpp"
-#include "rall/metrics/input_error.hpp"
 #include "shared_data.hpp"
 
 namespace {
 
 using namespace rall::datasets;
-using rall::metrics::InputError;
+using rall::base::InputError;
 
 // Runs `read`, which must throw InputError whose message contains every one of `needles`.
 void expect_refused(const std::function<void()>& read, const std::vector<std::string>& needles) {
@@ -71,11 +72,11 @@ TEST(RadarMalformed, NotAPng) {
 TEST(RadarMalformed, WrongRowWidth) {
   rall::test::ScratchDir tmp;
   const auto path = tmp / "narrow.png";
-  write_png_atomically(path, rall::test::make_robotcar_raw(400, 3000, 1000, 625));
+  rall::core::write_png_atomically(path, rall::test::make_robotcar_raw(400, 3000, 1000, 625));
   expect_refused([&] { read_robotcar_scan(path); }, {"narrow.png", "3779", "400 x 3011"});
   expect_refused([&] { detect_radar_format(path); }, {"narrow.png", "3011 x 400"});
   expect_refused([&] { read_mulran_polar_png(path); }, {"narrow.png", "3360 rows"});
-  write_png_atomically(path, cv::Mat::zeros(400, 3779, CV_8UC3));
+  rall::core::write_png_atomically(path, cv::Mat::zeros(400, 3779, CV_8UC3));
   expect_refused([&] { read_robotcar_scan(path); }, {"narrow.png", "8-bit single-channel"});
 }
 
@@ -86,13 +87,13 @@ TEST(RadarMalformed, NonMonotonicTimestamps) {
   raw.row(11).colRange(0, 8).copyTo(raw.row(10).colRange(0, 8));
   row10.copyTo(raw.row(11).colRange(0, 8));
   const auto path = tmp / "swapped.png";
-  write_png_atomically(path, raw);
+  rall::core::write_png_atomically(path, raw);
   expect_refused([&] { read_robotcar_scan(path); }, {"swapped.png", "row 11", "timestamp"});
 
   cv::Mat encoder = rall::test::make_robotcar_raw(400, 3768, 1547131046353776, 625);
   encoder.at<uint8_t>(5, 8) = 0xff;
   encoder.at<uint8_t>(5, 9) = 0xff;
-  write_png_atomically(path, encoder);
+  rall::core::write_png_atomically(path, encoder);
   expect_refused([&] { read_robotcar_scan(path); }, {"swapped.png", "row 5", "5600"});
 
   rall::test::write_text(tmp / "radar.timestamps", "100 1\n300 1\n200 1\n");

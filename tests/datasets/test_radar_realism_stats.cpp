@@ -1,14 +1,14 @@
 // The realism statistics on scans built to have (or lack) each property.
 #include <gtest/gtest.h>
 
+#include "rall/base/random.hpp"
 #include "rall/datasets/radar_realism_stats.hpp"
-#include "rall/datasets/sim_random.hpp"
 
 namespace rall::datasets {
 namespace {
 
-PolarScan empty_scan(int azimuths = 400, int bins = 1500, double res = 0.05) {
-  PolarScan s;
+rall::core::PolarScan empty_scan(int azimuths = 400, int bins = 1500, double res = 0.05) {
+  rall::core::PolarScan s;
   s.range_res_m = res;
   s.intensities = cv::Mat(azimuths, bins, CV_8UC1, cv::Scalar(20));
   for (int a = 0; a < azimuths; ++a) s.azimuths_rad.push_back(2 * M_PI * a / azimuths);
@@ -16,8 +16,8 @@ PolarScan empty_scan(int azimuths = 400, int bins = 1500, double res = 0.05) {
 }
 
 TEST(RadarRealismStats, ACircularWallIsContinuousAndScatteredDotsAreNot) {
-  PolarScan wall = empty_scan(), dots = empty_scan();
-  SimRandom rng(3);
+  rall::core::PolarScan wall = empty_scan(), dots = empty_scan();
+  rall::base::Random rng(3);
   for (int a = 0; a < 400; ++a) {
     for (int j = 600; j < 610; ++j) wall.intensities.at<uint8_t>(a, j) = 120;  // 30 m, all round
     const int j = 100 + static_cast<int>(rng.uniform() * 1300);  // one dot per azimuth, anywhere
@@ -37,7 +37,7 @@ TEST(RadarRealismStats, ACircularWallIsContinuousAndScatteredDotsAreNot) {
 }
 
 TEST(RadarRealismStats, TheNearRingRatioSeesBrightNearBins) {
-  PolarScan ring = empty_scan();
+  rall::core::PolarScan ring = empty_scan();
   ring.intensities.colRange(0, 40).setTo(100);  // the first 2 m
   const auto s = compute_realism_stats({ring}, {}, {});
   EXPECT_NEAR(s.near_ring_ratio, (40 * 100.0 + 10 * 20.0) / 50.0 / 20.0, 1e-9);

@@ -6,9 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "rall/datasets/radar_simulator.hpp"
 #include "rall/datasets/radar_texture_stats.hpp"
-#include "rall/datasets/sim_params.hpp"
+#include "rall/sim/radar_simulator.hpp"
+#include "rall/sim/sim_params.hpp"
 #include "sim_fixture.hpp"
 
 namespace {
@@ -18,12 +18,12 @@ namespace fs = std::filesystem;
 
 struct Rendered {
   test::SimFixture fixture;
-  datasets::PolarScan scan;
+  core::PolarScan scan;
 };
 
-datasets::RadarSimParams quiet_params() {
+sim::RadarSimParams quiet_params() {
   // No world edits, traffic, streaks or ghosts: only the map's structure and the noise floor.
-  datasets::RadarSimParams p = datasets::without_world_changes({});
+  sim::RadarSimParams p = sim::without_world_changes({});
   p.interference_streak_prob = 0.0;
   p.ghost_db = -200.0;
   p.streak_db = -200.0;
@@ -32,14 +32,14 @@ datasets::RadarSimParams quiet_params() {
 }
 
 // Mean intensity over the bins of one azimuth between two ranges.
-double mean_level(const datasets::PolarScan& s, int azimuth, double r0, double r1) {
+double mean_level(const core::PolarScan& s, int azimuth, double r0, double r1) {
   const int j0 = static_cast<int>(r0 / s.range_res_m), j1 = static_cast<int>(r1 / s.range_res_m);
   double sum = 0;
   for (int j = j0; j < j1; ++j) sum += s.intensities.at<uint8_t>(azimuth, j);
   return sum / (j1 - j0);
 }
 
-int azimuth_row(const datasets::PolarScan& s, double azimuth_deg) {
+int azimuth_row(const core::PolarScan& s, double azimuth_deg) {
   int best = 0;
   for (int a = 0; a < s.azimuth_count(); ++a)
     if (std::abs(s.azimuths_rad[a] - azimuth_deg * M_PI / 180) <
@@ -51,9 +51,9 @@ int azimuth_row(const datasets::PolarScan& s, double azimuth_deg) {
 TEST(RadarSimulator, WallsAppearAtTheirRangeOnTheClockwiseAzimuths) {
   const auto f = test::make_sim_fixture(fs::temp_directory_path() / "rall_sim_geometry");
   const auto params = quiet_params();
-  const datasets::SimWorld world(f.map, f.info, f.route, params, 3);
-  const datasets::RadarSimulator sim(world, datasets::cts350x(), params, 3);
-  const datasets::PolarScan scan = sim.render(0, {0, 0, 0}, 0.0, 0);
+  const sim::SimWorld world(f.map, f.info, f.route, params, 3);
+  const sim::RadarSimulator sim(world, core::cts350x(), params, 3);
+  const core::PolarScan scan = sim.render(0, {0, 0, 0}, 0.0, 0);
   ASSERT_EQ(scan.azimuth_count(), 400);
   ASSERT_EQ(scan.bin_count(), 3768);
   // Walls 8 m to the left (azimuth 270 deg, clockwise from forward) and right (90 deg).
@@ -75,18 +75,18 @@ TEST(RadarSimulator, WallsAppearAtTheirRangeOnTheClockwiseAzimuths) {
 
 TEST(RadarSimulator, FrameBytesDependOnlyOnSeedAndFrame) {
   const auto f = test::make_sim_fixture(fs::temp_directory_path() / "rall_sim_determinism");
-  const datasets::RadarSimParams params;  // all effects on
-  const datasets::SimWorld world(f.map, f.info, f.route, params, 11);
-  const datasets::RadarSimulator sim(world, datasets::cir204h(), params, 11);
+  const sim::RadarSimParams params;  // all effects on
+  const sim::SimWorld world(f.map, f.info, f.route, params, 11);
+  const sim::RadarSimulator sim(world, core::cir204h(), params, 11);
   const auto a = sim.render(5, f.route[5], 1.25, 0);
   sim.render(2, f.route[2], 0.5, 0);  // another frame in between changes nothing
   const auto b = sim.render(5, f.route[5], 1.25, 0);
   EXPECT_EQ(cv::norm(a.intensities, b.intensities, cv::NORM_INF), 0.0);
-  const datasets::SimWorld world2(f.map, f.info, f.route, params, 11);
-  const datasets::RadarSimulator again(world2, datasets::cir204h(), params, 11);
+  const sim::SimWorld world2(f.map, f.info, f.route, params, 11);
+  const sim::RadarSimulator again(world2, core::cir204h(), params, 11);
   EXPECT_EQ(cv::norm(a.intensities, again.render(5, f.route[5], 1.25, 0).intensities, cv::NORM_INF),
             0.0);
-  const datasets::RadarSimulator other_seed(world2, datasets::cir204h(), params, 12);
+  const sim::RadarSimulator other_seed(world2, core::cir204h(), params, 12);
   EXPECT_GT(
       cv::norm(a.intensities, other_seed.render(5, f.route[5], 1.25, 0).intensities, cv::NORM_L1),
       0.0);
@@ -97,9 +97,9 @@ TEST(RadarSimulator, FrameBytesDependOnlyOnSeedAndFrame) {
 TEST(RadarSimulator, EachEffectMovesWhatItShould) {
   const auto f = test::make_sim_fixture(fs::temp_directory_path() / "rall_sim_effects");
   const auto base = quiet_params();
-  auto render = [&](const datasets::RadarSimParams& p) {
-    const datasets::SimWorld world(f.map, f.info, f.route, p, 5);
-    return datasets::RadarSimulator(world, datasets::cts350x(), p, 5).render(0, {0, 0, 0}, 0, 0);
+  auto render = [&](const sim::RadarSimParams& p) {
+    const sim::SimWorld world(f.map, f.info, f.route, p, 5);
+    return sim::RadarSimulator(world, core::cts350x(), p, 5).render(0, {0, 0, 0}, 0, 0);
   };
   const auto quiet = render(base);
   const int left = azimuth_row(quiet, 270), fwd = azimuth_row(quiet, 0);
@@ -135,11 +135,11 @@ TEST(RadarSimulator, EachEffectMovesWhatItShould) {
 
 TEST(RadarSimulator, WorldEditsAndTrafficChangeTheWorldNotTheMap) {
   const auto f = test::make_sim_fixture(fs::temp_directory_path() / "rall_sim_world", 40);
-  datasets::RadarSimParams p;
+  sim::RadarSimParams p;
   p.removed_structures_per_km = p.added_structures_per_km = 100;
   p.vegetation_clumps_per_km = 100;
   p.traffic_per_km = 100;
-  const datasets::SimWorld world(f.map, f.info, f.route, p, 9);
+  const sim::SimWorld world(f.map, f.info, f.route, p, 9);
   EXPECT_GT(world.edits().removed, 0);
   EXPECT_GT(world.edits().added, 0);
   EXPECT_GT(world.edits().vegetation_clumps, 0);
@@ -149,17 +149,16 @@ TEST(RadarSimulator, WorldEditsAndTrafficChangeTheWorldNotTheMap) {
   // Edits keep off the road: the route's cells stay free.
   for (const auto& pose : f.route) {
     const Eigen::Vector2i c = core::world_to_cell(f.info, pose.x, pose.y);
-    EXPECT_EQ(world.materials().at<uint8_t>(c.y(), c.x()), datasets::kFree);
+    EXPECT_EQ(world.materials().at<uint8_t>(c.y(), c.x()), sim::kFree);
   }
-  EXPECT_EQ(datasets::SimWorld(f.map, f.info, f.route, datasets::without_world_changes(p), 9)
-                .edits()
-                .moving_cars,
-            0);
+  EXPECT_EQ(
+      sim::SimWorld(f.map, f.info, f.route, sim::without_world_changes(p), 9).edits().moving_cars,
+      0);
 }
 
 TEST(RadarSimulator, NaiveBaselineIsTheMapOnThePolarGrid) {
   const auto f = test::make_sim_fixture(fs::temp_directory_path() / "rall_sim_naive");
-  const auto scan = datasets::render_map_as_radar(f.map, f.info, datasets::cts350x(), {0, 0, 0});
+  const auto scan = sim::render_map_as_radar(f.map, f.info, core::cts350x(), {0, 0, 0});
   const int left = azimuth_row(scan, 270);
   const int wall_bin = static_cast<int>(7.9 / scan.range_res_m);  // the wall cell: y in (7.75, 8]
   EXPECT_EQ(scan.intensities.at<uint8_t>(left, wall_bin), 255);
@@ -167,14 +166,14 @@ TEST(RadarSimulator, NaiveBaselineIsTheMapOnThePolarGrid) {
 }
 
 TEST(SimParams, JsonRoundTripAndUnknownKeys) {
-  datasets::RadarSimParams p;
+  sim::RadarSimParams p;
   p.gain_db = 71.5;
   p.subrays_per_azimuth = 3;
-  const auto back = datasets::sim_params_from_json(datasets::to_json(p));
-  EXPECT_EQ(datasets::to_json(back), datasets::to_json(p));
-  EXPECT_THROW(datasets::sim_params_from_json({{"gain_dB", 3}}), std::invalid_argument);
+  const auto back = sim::sim_params_from_json(sim::to_json(p));
+  EXPECT_EQ(sim::to_json(back), sim::to_json(p));
+  EXPECT_THROW(sim::sim_params_from_json({{"gain_dB", 3}}), std::invalid_argument);
   try {
-    datasets::sim_params_from_json({{"structure_transmission", 2.0}});
+    sim::sim_params_from_json({{"structure_transmission", 2.0}});
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("structure_transmission"), std::string::npos);
@@ -189,7 +188,7 @@ TEST(TextureStats, DistancesAndAutocorrelationsOnKnownImages) {
   EXPECT_NEAR(datasets::histogram_jsd_bits(a, b), 1.0, 1e-12);
   // Constant along azimuth, alternating along range: azimuth autocorrelation 1, range lag 1
   // negative, the empty fraction one half.
-  datasets::PolarScan s;
+  core::PolarScan s;
   s.range_res_m = 0.05;
   s.intensities = cv::Mat(40, 400, CV_8UC1);
   for (int r = 0; r < 40; ++r)

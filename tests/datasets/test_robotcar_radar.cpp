@@ -25,7 +25,7 @@ TEST(RobotCarRadar, ElevenScansMatchTheTimestampsFile) {
   int64_t previous_last_ns = 0;
   for (const RobotCarScanFile& file : scans) {
     SCOPED_TRACE(file.path.string());
-    const PolarScan scan = read_robotcar_scan(file.path);
+    const rall::core::PolarScan scan = read_robotcar_scan(file.path);
     ASSERT_EQ(scan.azimuth_count(), 400);
     ASSERT_EQ(scan.bin_count(), 3768);
     EXPECT_DOUBLE_EQ(scan.range_res_m, 0.0432);
@@ -57,7 +57,7 @@ TEST(RobotCarRadar, ReaderAgreesWithAByteByByteDecode) {
   const cv::Mat raw = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
   ASSERT_EQ(raw.type(), CV_8UC1);
   ASSERT_EQ(raw.cols, 3779);
-  const PolarScan scan = read_robotcar_scan(path);
+  const rall::core::PolarScan scan = read_robotcar_scan(path);
   for (int i : {0, 1, 123, 399}) {
     SCOPED_TRACE(i);
     const uint8_t* b = raw.ptr<uint8_t>(i);
@@ -80,10 +80,10 @@ TEST(RobotCarRadar, ReaderAgreesWithAByteByByteDecode) {
 
 TEST(RobotCarRadar, RangeResolutionIsASetting) {
   RALL_REQUIRE_SHARED_DATA(dir, "robotcar-sample");
-  const PolarScan scan =
-      read_robotcar_scan(dir / "radar" / "1547131046353776.png", cts350x(0.0438));
+  const rall::core::PolarScan scan =
+      read_robotcar_scan(dir / "radar" / "1547131046353776.png", rall::core::cts350x(0.0438));
   EXPECT_DOUBLE_EQ(scan.range_res_m, 0.0438);
-  EXPECT_NEAR(cts350x().max_range_m, 3768 * 0.0432, 1e-9);
+  EXPECT_NEAR(rall::core::cts350x().max_range_m, 3768 * 0.0432, 1e-9);
 }
 
 }  // namespace

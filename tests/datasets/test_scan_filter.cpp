@@ -10,8 +10,8 @@
 namespace rall::datasets {
 namespace {
 
-PolarScan ramp_scan(int azimuths, int bins) {
-  PolarScan s;
+rall::core::PolarScan ramp_scan(int azimuths, int bins) {
+  rall::core::PolarScan s;
   s.range_res_m = 0.1;
   s.intensities = cv::Mat(azimuths, bins, CV_8UC1);
   for (int a = 0; a < azimuths; ++a) {
@@ -31,9 +31,10 @@ core::ScanFilterConfig k_strongest(int k, int min_intensity, double min_range_m)
 }
 
 TEST(ScanFilter, KeepsTheKStrongestBinsPerAzimuthAboveTheFloorAndBeyondTheMinimumRange) {
-  PolarScan s = ramp_scan(4, 300);  // values j % 200: the strongest are 199 (j = 199), 198, ...
+  rall::core::PolarScan s =
+      ramp_scan(4, 300);  // values j % 200: the strongest are 199 (j = 199), 198, ...
   s.intensities.at<uint8_t>(1, 5) = 255;  // within min_range: never kept
-  const PolarScan f = apply_scan_filter(s, k_strongest(3, 60, 1.0));
+  const rall::core::PolarScan f = apply_scan_filter(s, k_strongest(3, 60, 1.0));
   for (int a = 0; a < 4; ++a) {
     EXPECT_EQ(cv::countNonZero(f.intensities.row(a)), 3) << a;
     for (int j : {197, 198, 199}) EXPECT_EQ(f.intensities.at<uint8_t>(a, j), j);
@@ -49,8 +50,9 @@ TEST(ScanFilter, KeepsTheKStrongestBinsPerAzimuthAboveTheFloorAndBeyondTheMinimu
 }
 
 TEST(ScanFilter, WidensKeptBinsToTheSampleSpacing) {
-  PolarScan s = ramp_scan(2, 300);
-  const PolarScan f = apply_scan_filter(s, k_strongest(1, 0, 0.0), /*sample_spacing_m=*/0.5);
+  rall::core::PolarScan s = ramp_scan(2, 300);
+  const rall::core::PolarScan f =
+      apply_scan_filter(s, k_strongest(1, 0, 0.0), /*sample_spacing_m=*/0.5);
   // One kept bin (199), widened by floor(0.25 / 0.1) = 2 bins each side.
   for (int j = 197; j <= 201; ++j) EXPECT_EQ(f.intensities.at<uint8_t>(0, j), 199) << j;
   EXPECT_EQ(cv::countNonZero(f.intensities.row(0)), 5);
@@ -58,7 +60,7 @@ TEST(ScanFilter, WidensKeptBinsToTheSampleSpacing) {
 
 TEST(ScanFilter, ModelImagesOfARealScanKeepItsStrongestReturns) {
   RALL_REQUIRE_SHARED_DATA(png, "robotcar-sample/radar/1547131046353776.png");
-  const PolarScan scan = read_robotcar_scan(png);
+  const rall::core::PolarScan scan = read_robotcar_scan(png);
   core::ModelConfig config = core::preset_config("quick");
   ModelScanImages raw(config, 0.25);
   config.scan_filter = k_strongest(12, 60, 2.5);
@@ -72,9 +74,9 @@ TEST(ScanFilter, ModelImagesOfARealScanKeepItsStrongestReturns) {
 }
 
 TEST(ScanAugmentation, IsDeterministicPerKeyAndChangesTheScan) {
-  const PolarScan s = ramp_scan(400, 600);
-  const PolarScan a = augment_artefacts(s, 7), b = augment_artefacts(s, 7),
-                  c = augment_artefacts(s, 8);
+  const rall::core::PolarScan s = ramp_scan(400, 600);
+  const rall::core::PolarScan a = augment_artefacts(s, 7), b = augment_artefacts(s, 7),
+                              c = augment_artefacts(s, 8);
   EXPECT_EQ(cv::norm(a.intensities, b.intensities, cv::NORM_INF), 0);
   EXPECT_GT(cv::norm(a.intensities, c.intensities, cv::NORM_L1), 0);
   EXPECT_GT(cv::norm(a.intensities, s.intensities, cv::NORM_L1), 0);
@@ -82,10 +84,10 @@ TEST(ScanAugmentation, IsDeterministicPerKeyAndChangesTheScan) {
 }
 
 TEST(ScanAugmentation, SimParametersStayInTheirDocumentedRanges) {
-  const RadarSimParams base;
+  const rall::sim::RadarSimParams base;
   const RandomizedSimRanges r;
   for (uint64_t key = 0; key < 50; ++key) {
-    const RadarSimParams p = randomize_sim_params(base, key);
+    const rall::sim::RadarSimParams p = randomize_sim_params(base, key);
     EXPECT_GE(p.facet_sigma_db, r.facet_sigma_min_db);
     EXPECT_LE(p.facet_sigma_db, r.facet_sigma_max_db);
     EXPECT_GE(p.attenuation_ref_m, base.attenuation_ref_m * r.attenuation_ref_scale_min);

@@ -7,10 +7,11 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "rall/base/input_error.hpp"
+#include "rall/core/png_write.hpp"
 #include "rall/datasets/pose_file.hpp"
 #include "rall/datasets/sequence.hpp"
 #include "rall/datasets/simulated_sequence.hpp"
-#include "rall/metrics/input_error.hpp"
 #include "shared_data.hpp"
 #include "sim_fixture.hpp"
 
@@ -26,7 +27,7 @@ datasets::SimulationRequest request(const test::SimFixture& f, const std::string
   r.route = f.route;
   for (std::size_t i = 1; i < f.route.size(); ++i)
     r.odometry.push_back(core::between(f.route[i - 1], f.route[i]));
-  r.sensor = layout == "robotcar" ? datasets::cts350x() : datasets::cir204h();
+  r.sensor = layout == "robotcar" ? core::cts350x() : core::cir204h();
   r.layout = layout;
   r.first = 2;
   r.end = 6;
@@ -48,7 +49,7 @@ TEST_P(SimulatedSequence, WrittenInTheRealLayoutAndReadBack) {
     const Eigen::Vector2i lo = core::world_to_cell(f.info, 44, 24),
                           hi = core::world_to_cell(f.info, 36, 16);
     vegetation(cv::Rect(cv::Point(lo.x(), lo.y()), cv::Point(hi.x() + 1, hi.y() + 1))) = 255;
-    datasets::write_png_atomically(root / "vegetation.png", vegetation);
+    core::write_png_atomically(root / "vegetation.png", vegetation);
     r.vegetation_png = root / "vegetation.png";
   }
   const auto summary = datasets::write_simulated_sequence(r, root / "seq");
@@ -70,10 +71,10 @@ TEST_P(SimulatedSequence, WrittenInTheRealLayoutAndReadBack) {
   EXPECT_NEAR(s.length_m(), 6.0, 1e-4);
 
   // The file of frame 1 equals an on-demand render of it, once the file is gone.
-  const datasets::PolarScan written = s.scan(1);
+  const core::PolarScan written = s.scan(1);
   EXPECT_EQ(written.bin_count(), r.sensor.bins);
   fs::remove(s.frame(1).radar_file);
-  const datasets::PolarScan rendered = s.scan(1);
+  const core::PolarScan rendered = s.scan(1);
   EXPECT_EQ(cv::norm(written.intensities, rendered.intensities, cv::NORM_INF), 0.0);
   EXPECT_EQ(written.azimuths_rad, rendered.azimuths_rad);
   EXPECT_EQ(written.stamp_ns, rendered.stamp_ns);
@@ -148,7 +149,7 @@ TEST(RealSequence, RobotCarSampleOpensThroughSequenceJson) {
   const double heading =
       std::atan2(s.frame(10).gt.y - s.frame(0).gt.y, s.frame(10).gt.x - s.frame(0).gt.x);
   EXPECT_NEAR(heading, 0.5, 0.2);
-  const datasets::PolarScan scan = s.scan(3);
+  const core::PolarScan scan = s.scan(3);
   EXPECT_EQ(scan.bin_count(), 3768);
   EXPECT_EQ(scan.stamp_ns, s.frame(3).stamp_ns);
 }
@@ -161,7 +162,7 @@ TEST(RealSequence, ReleaseLayoutReadsGtLinesAndCartesianImages) {
   fs::create_directories(dir / "cart");
   for (int i : {1, 2}) {
     cv::Mat image(64, 64, CV_8UC1, cv::Scalar(10 * i));
-    datasets::write_png_atomically(dir / "cart" / (std::to_string(i) + ".png"), image);
+    core::write_png_atomically(dir / "cart" / (std::to_string(i) + ".png"), image);
   }
   const auto f = test::make_sim_fixture(dir / "world");
   datasets::SequenceDescription d = datasets::describe_release_sequence(
@@ -179,8 +180,8 @@ TEST(RealSequence, ReleaseLayoutReadsGtLinesAndCartesianImages) {
   grid.size_px = 64;
   EXPECT_EQ(s.cartesian(1, grid).at<uint8_t>(3, 3), 20);  // frame 1 is 2.png
   grid.size_px = 128;
-  EXPECT_THROW(s.cartesian(1, grid), metrics::InputError);
-  EXPECT_THROW(s.cartesian(2, grid), metrics::InputError);  // 3.png is missing
+  EXPECT_THROW(s.cartesian(1, grid), base::InputError);
+  EXPECT_THROW(s.cartesian(2, grid), base::InputError);  // 3.png is missing
   EXPECT_THROW(s.scan(0), std::invalid_argument);
 }
 
@@ -201,7 +202,7 @@ TEST(SequenceJson, StrictAboutKeysAndSimulatedProvenance) {
   auto message = [](const nlohmann::json& bad) {
     try {
       datasets::sequence_description_from_json(bad, "t.json");
-    } catch (const metrics::InputError& e) {
+    } catch (const base::InputError& e) {
       return std::string(e.what());
     }
     return std::string();
@@ -214,7 +215,7 @@ TEST(SequenceJson, StrictAboutKeysAndSimulatedProvenance) {
   missing.erase("gt_file");
   EXPECT_NE(message(missing).find("gt_file"), std::string::npos);
   EXPECT_THROW(datasets::Sequence::open(fs::temp_directory_path() / "rall_no_such_sequence"),
-               metrics::InputError);
+               base::InputError);
 }
 
 }  // namespace

@@ -15,9 +15,9 @@
 
 #include "rall/core/map_info.hpp"
 #include "rall/datasets/png_file.hpp"
-#include "rall/datasets/world_generator.hpp"
 #include "rall/metrics/kitti_drift.hpp"
 #include "rall/metrics/trajectory_io.hpp"
+#include "rall/sim/world_generator.hpp"
 
 namespace rall::datasets {
 namespace {
@@ -29,12 +29,13 @@ fs::path scratch(const std::string& name) {
   return fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
 }
 
-const GeneratedWorld& default_world() {
-  static const GeneratedWorld world = generate_world(WorldParams{});
+const rall::sim::GeneratedWorld& default_world() {
+  static const rall::sim::GeneratedWorld world =
+      rall::sim::generate_world(rall::sim::WorldParams{});
   return world;
 }
 
-bool occupied(const GeneratedWorld& w, const Eigen::Vector2i& cell) {
+bool occupied(const rall::sim::GeneratedWorld& w, const Eigen::Vector2i& cell) {
   return core::cell_in_map(w.info, cell) && w.map.at<unsigned char>(cell.y(), cell.x()) != 0;
 }
 
@@ -56,8 +57,8 @@ metrics::Trajectory as_trajectory(const std::vector<core::Pose2>& poses) {
 }
 
 TEST(WorldGenerator, SameSeedSameBytesOtherSeedOtherWorld) {
-  const GeneratedWorld& a = default_world();
-  const GeneratedWorld b = generate_world(WorldParams{});
+  const rall::sim::GeneratedWorld& a = default_world();
+  const rall::sim::GeneratedWorld b = rall::sim::generate_world(rall::sim::WorldParams{});
   EXPECT_TRUE(same_bytes(a.map, b.map));
   EXPECT_TRUE(same_bytes(a.vegetation, b.vegetation));
   EXPECT_TRUE(same_bytes(a.parked_cars, b.parked_cars));
@@ -73,9 +74,9 @@ TEST(WorldGenerator, SameSeedSameBytesOtherSeedOtherWorld) {
     EXPECT_EQ(a.odometry[k].theta, b.odometry[k].theta);
   }
 
-  WorldParams other;
+  rall::sim::WorldParams other;
   other.seed = 2;
-  const GeneratedWorld c = generate_world(other);
+  const rall::sim::GeneratedWorld c = rall::sim::generate_world(other);
   EXPECT_FALSE(same_bytes(c.map, a.map));
   ASSERT_GT(c.gt.size(), 10u);
   EXPECT_GT(std::hypot(c.gt[10].x - a.gt[10].x, c.gt[10].y - a.gt[10].y) +
@@ -83,8 +84,8 @@ TEST(WorldGenerator, SameSeedSameBytesOtherSeedOtherWorld) {
             0.1);
 }
 
-void shapes_and_masks(const GeneratedWorld& w) {
-  const WorldParams p;
+void shapes_and_masks(const rall::sim::GeneratedWorld& w) {
+  const rall::sim::WorldParams p;
   ASSERT_EQ(w.map.type(), CV_8UC1);
   EXPECT_EQ(w.map.cols, w.info.width_px);
   EXPECT_EQ(w.map.rows, w.info.height_px);
@@ -108,7 +109,7 @@ void shapes_and_masks(const GeneratedWorld& w) {
   EXPECT_EQ(cv::countNonZero(w.vegetation & w.parked_cars), 0);  // a cell is one or the other
 }
 
-void every_pose_on_free_space_with_clearance(const GeneratedWorld& w) {
+void every_pose_on_free_space_with_clearance(const rall::sim::GeneratedWorld& w) {
   const double clearance = 1.5;
   const int r = static_cast<int>(std::ceil(clearance / w.info.res_m)) + 1;
   for (std::size_t k = 0; k < w.gt.size(); ++k) {
@@ -124,8 +125,8 @@ void every_pose_on_free_space_with_clearance(const GeneratedWorld& w) {
   }
 }
 
-void the_loop_closes(const GeneratedWorld& w) {
-  const double dt = 1.0 / WorldParams{}.rate_hz;
+void the_loop_closes(const rall::sim::GeneratedWorld& w) {
+  const double dt = 1.0 / rall::sim::WorldParams{}.rate_hz;
   // Frame `frames` would be the first pose again: the last is one step short of it.
   const core::Pose2 last_to_first = core::between(w.gt.back(), w.gt.front());
   const double expected = 0.5 * (w.speed_m_per_s.back() + w.speed_m_per_s.front()) * dt;
@@ -141,8 +142,8 @@ void the_loop_closes(const GeneratedWorld& w) {
   EXPECT_LT(w.loop_length_m, 1000.0);
 }
 
-void steps_follow_the_speed_profile(const GeneratedWorld& w) {
-  const WorldParams p;
+void steps_follow_the_speed_profile(const rall::sim::GeneratedWorld& w) {
+  const rall::sim::WorldParams p;
   const double dt = 1.0 / p.rate_hz;
   double corner_max = 0.0, straight_max = 0.0;
   int corner_frames = 0;
@@ -168,7 +169,7 @@ void steps_follow_the_speed_profile(const GeneratedWorld& w) {
   EXPECT_GT(straight_max, corner_max + 1.5);
 }
 
-void heading_is_the_direction_of_travel(const GeneratedWorld& w) {
+void heading_is_the_direction_of_travel(const rall::sim::GeneratedWorld& w) {
   int arcs = 0;
   double arc_off = 0.0;
   for (std::size_t k = 0; k + 1 < w.gt.size(); ++k) {
@@ -180,7 +181,8 @@ void heading_is_the_direction_of_travel(const GeneratedWorld& w) {
     EXPECT_LE(off, 0.5 * std::abs(turn) + 1e-9) << "frame " << k;
     EXPECT_LT(off, 1.0 * M_PI / 180.0) << "frame " << k;
     const double step = std::hypot(w.gt[k + 1].x - w.gt[k].x, w.gt[k + 1].y - w.gt[k].y);
-    if (std::abs(turn) > 0.999 * step / WorldParams{}.corner_radius_m) {  // wholly in a corner
+    if (std::abs(turn) >
+        0.999 * step / rall::sim::WorldParams{}.corner_radius_m) {  // wholly in a corner
       ++arcs;
       arc_off = std::max(arc_off, off);
     }
@@ -189,7 +191,7 @@ void heading_is_the_direction_of_travel(const GeneratedWorld& w) {
   EXPECT_LT(arc_off, 1e-6);
 }
 
-void structure_for_a_radar_along_the_route(const GeneratedWorld& w) {
+void structure_for_a_radar_along_the_route(const rall::sim::GeneratedWorld& w) {
   // Cells within 50 m of the route (a pose every ~10 m).
   cv::Mat near = cv::Mat::zeros(w.map.size(), CV_8UC1);
   const int r = static_cast<int>(50.0 / w.info.res_m);
@@ -209,8 +211,8 @@ void structure_for_a_radar_along_the_route(const GeneratedWorld& w) {
 }
 
 TEST(WorldGenerator, OdometryStepsAndDrift) {
-  const GeneratedWorld& w = default_world();
-  const WorldParams p;
+  const rall::sim::GeneratedWorld& w = default_world();
+  const rall::sim::WorldParams p;
   // Each step is the GT step in frame i, scaled, biased and noisy (5 sigma bounds).
   for (std::size_t k = 0; k < w.odometry.size(); ++k) {
     const core::Pose2 truth = core::between(w.gt[k], w.gt[k + 1]);
@@ -243,7 +245,7 @@ bool in_footprint(const std::vector<Eigen::Vector2d>& b, const Eigen::Vector2d& 
   return true;
 }
 
-void building_walls_at_their_world_cells(const GeneratedWorld& w) {
+void building_walls_at_their_world_cells(const rall::sim::GeneratedWorld& w) {
   ASSERT_GT(w.buildings.size(), 50u);
   int wall_hits = 0, walls = 0, away_hits = 0;
   for (const auto& b : w.buildings) {
@@ -276,7 +278,7 @@ void building_walls_at_their_world_cells(const GeneratedWorld& w) {
 
 // Each TEST is a process under ctest; the checks on the default world share two of them.
 TEST(WorldGenerator, TheDriveStaysOnFreeRoadAndClosesItsLoop) {
-  const GeneratedWorld& w = default_world();
+  const rall::sim::GeneratedWorld& w = default_world();
   every_pose_on_free_space_with_clearance(w);
   the_loop_closes(w);
   steps_follow_the_speed_profile(w);
@@ -284,20 +286,20 @@ TEST(WorldGenerator, TheDriveStaysOnFreeRoadAndClosesItsLoop) {
 }
 
 TEST(WorldGenerator, TheMapLooksLikeALidarMapInCoresConvention) {
-  const GeneratedWorld& w = default_world();
+  const rall::sim::GeneratedWorld& w = default_world();
   shapes_and_masks(w);
   structure_for_a_radar_along_the_route(w);
   building_walls_at_their_world_cells(w);
 }
 
 TEST(WorldParams, JsonRoundTripAndRefusals) {
-  WorldParams p;
+  rall::sim::WorldParams p;
   p.seed = 12345678901234ull;
   p.frames = 800;
   p.street_width_m = 18.0;
   p.odom_yaw_bias_deg_per_m = -0.02;
   const nlohmann::json j = to_json(p);
-  const WorldParams q = world_params_from_json(j);
+  const rall::sim::WorldParams q = rall::sim::world_params_from_json(j);
   EXPECT_EQ(to_json(q), j);
   EXPECT_EQ(q.seed, p.seed);
   EXPECT_EQ(q.frames, 800);
@@ -306,11 +308,12 @@ TEST(WorldParams, JsonRoundTripAndRefusals) {
   EXPECT_TRUE(j.contains("speed_max_m_per_s"));
 
   // Missing keys keep the defaults.
-  EXPECT_EQ(to_json(world_params_from_json(nlohmann::json::object())), to_json(WorldParams{}));
+  EXPECT_EQ(to_json(rall::sim::world_params_from_json(nlohmann::json::object())),
+            to_json(rall::sim::WorldParams{}));
 
   auto message = [](const nlohmann::json& doc) {
     try {
-      world_params_from_json(doc, "w.json");
+      rall::sim::world_params_from_json(doc, "w.json");
     } catch (const std::invalid_argument& e) {
       return std::string(e.what());
     }
@@ -331,17 +334,17 @@ TEST(WorldParams, JsonRoundTripAndRefusals) {
 
   const fs::path file = scratch("rall_test_world_params.json");
   std::ofstream(file) << R"({"seed": 9, "frames": 600})";
-  const WorldParams loaded = load_world_params(file);
+  const rall::sim::WorldParams loaded = rall::sim::load_world_params(file);
   EXPECT_EQ(loaded.seed, 9u);
   EXPECT_EQ(loaded.frames, 600);
   fs::remove(file);
 }
 
 TEST(WorldGenerator, TooFewFramesForAnyLoopIsRefused) {
-  WorldParams p;
+  rall::sim::WorldParams p;
   p.frames = 60;  // 15 s: no loop round even one block fits within the speed bounds
   try {
-    generate_world(p);
+    rall::sim::generate_world(p);
     FAIL() << "expected an error";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("frames"), std::string::npos) << e.what();
@@ -349,11 +352,11 @@ TEST(WorldGenerator, TooFewFramesForAnyLoopIsRefused) {
 }
 
 TEST(WorldGenerator, WritesTheWorldFolder) {
-  const GeneratedWorld& w = default_world();
-  const WorldParams p;
+  const rall::sim::GeneratedWorld& w = default_world();
+  const rall::sim::WorldParams p;
   const fs::path dir = scratch("rall_test_world_folder");
   fs::remove_all(dir);
-  write_generated_world(w, p, dir);
+  rall::sim::write_generated_world(w, p, dir);
   for (const char* name : {"map.png", "map.json", "gt.txt", "odom.txt", "stamps.txt", "world.json",
                            "vegetation.png", "parked_cars.png"})
     EXPECT_TRUE(fs::exists(dir / name)) << name;
@@ -372,7 +375,8 @@ TEST(WorldGenerator, WritesTheWorldFolder) {
   ASSERT_EQ(steps.size(), w.odometry.size());
   EXPECT_NEAR(steps[7].dy, w.odometry[7].y, 1e-15);
   std::ifstream world_json(dir / "world.json");
-  EXPECT_EQ(to_json(world_params_from_json(nlohmann::json::parse(world_json))), to_json(p));
+  EXPECT_EQ(to_json(rall::sim::world_params_from_json(nlohmann::json::parse(world_json))),
+            to_json(p));
   fs::remove_all(dir);
 }
 

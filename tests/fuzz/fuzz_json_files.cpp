@@ -6,7 +6,7 @@
 #include "rall/core/model_config.hpp"
 #include "rall/core/odometry/radar_odometry.hpp"
 #include "rall/datasets/sequence.hpp"
-#include "rall/datasets/sim_params.hpp"
+#include "rall/sim/sim_params.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   using namespace rall;
@@ -21,6 +21,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   }
   fuzz::refused_is_fine([&] { core::config_from_json(j, "fuzz"); });
   fuzz::refused_is_fine([&] { core::radar_odometry_params_from_json(j, "fuzz"); });
-  fuzz::refused_is_fine([&] { datasets::sim_params_from_json(j); });
+  fuzz::refused_is_fine([&] { sim::sim_params_from_json(j); });
   return 0;
 }

@@ -5,10 +5,11 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   using namespace rall::datasets;
   const auto path = rall::fuzz::write_input(data, size, ".csv");
-  RadarSensor small = cir204h();  // a 4-azimuth, 6-bin sensor, so short inputs reach the end
+  rall::core::RadarSensor small =
+      rall::core::cir204h();  // a 4-azimuth, 6-bin sensor, so short inputs reach the end
   small.azimuths = 4;
   small.bins = 6;
   rall::fuzz::refused_is_fine([&] { read_mulran_ray_csv(path, small); });
-  rall::fuzz::refused_is_fine([&] { read_mulran_ray_csv(path, cir204h()); });
+  rall::fuzz::refused_is_fine([&] { read_mulran_ray_csv(path, rall::core::cir204h()); });
   return 0;
 }

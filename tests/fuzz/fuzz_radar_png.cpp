@@ -18,7 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
       (fast.size() != reference.size() || fast.type() != reference.type() ||
        cv::norm(fast, reference, cv::NORM_INF) != 0))
     std::abort();  // the two decoders disagree on an image both accepted
-  rall::fuzz::refused_is_fine([&] { read_robotcar_scan(path, cts350x()); });
-  rall::fuzz::refused_is_fine([&] { read_mulran_polar_png(path, cir204h()); });
+  rall::fuzz::refused_is_fine([&] { read_robotcar_scan(path, rall::core::cts350x()); });
+  rall::fuzz::refused_is_fine([&] { read_mulran_polar_png(path, rall::core::cir204h()); });
   return 0;
 }

@@ -5,6 +5,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "rall/core/png_write.hpp"
 #include "rall/datasets/png_file.hpp"
 
 int main(int argc, char** argv) {
@@ -18,9 +19,9 @@ int main(int argc, char** argv) {
   cv::Mat gray(9, 23, CV_8UC1), scan(4, 11 + 8, CV_8UC1), gray16(5, 7, CV_16UC1),
       colour(4, 6, CV_8UC3);
   for (cv::Mat* m : {&gray, &scan, &gray16, &colour}) rng.fill(*m, cv::RNG::UNIFORM, 0, 255);
-  rall::datasets::write_png_atomically(dir / "gray8.png", gray);
-  rall::datasets::write_png_atomically(dir / "scan.png", scan);
-  rall::datasets::write_png_atomically(dir / "gray16.png", gray16);
-  rall::datasets::write_png_atomically(dir / "colour.png", colour);
+  rall::core::write_png_atomically(dir / "gray8.png", gray);
+  rall::core::write_png_atomically(dir / "scan.png", scan);
+  rall::core::write_png_atomically(dir / "gray16.png", gray16);
+  rall::core::write_png_atomically(dir / "colour.png", colour);
   return 0;
 }

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "rall/metrics/input_error.hpp"
+#include "rall/base/input_error.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 
 namespace fs = std::filesystem;
@@ -91,7 +91,7 @@ TEST(TrajectoryIo, NanAndGarbageAreRejected) {
   EXPECT_NE(message.find("nan.txt:2"), std::string::npos) << message;
   EXPECT_NE(message.find("non-finite"), std::string::npos) << message;
   const fs::path inf_path = temp_file("inf.txt", "1 inf 3\n");
-  EXPECT_THROW(read_trajectory(inf_path, TrajectoryFormat::kRall), InputError);
+  EXPECT_THROW(read_trajectory(inf_path, TrajectoryFormat::kRall), rall::base::InputError);
   const fs::path garbage = temp_file("garbage.txt", "1 2 x3\n");
   message = error_of([&] { read_trajectory(garbage, TrajectoryFormat::kRall); });
   EXPECT_NE(message.find("'x3'"), std::string::npos) << message;
@@ -102,7 +102,7 @@ TEST(TrajectoryIo, MissingAndEmptyFiles) {
       error_of([] { read_trajectory("/nonexistent/traj.txt", TrajectoryFormat::kRall); });
   EXPECT_NE(message.find("/nonexistent/traj.txt"), std::string::npos) << message;
   const fs::path empty = temp_file("empty.txt", "\n\n");
-  EXPECT_THROW(read_trajectory(empty, TrajectoryFormat::kRall), InputError);
+  EXPECT_THROW(read_trajectory(empty, TrajectoryFormat::kRall), rall::base::InputError);
 }
 
 TEST(TrajectoryIo, RelativeOdometryIntegratesInTheBodyFrame) {
@@ -145,7 +145,7 @@ TEST(TrajectoryIo, CovariancesRoundTripAndMustBeSymmetric) {
   const std::string message = error_of([&] { read_covariances(asym); });
   EXPECT_NE(message.find("asym.txt:1"), std::string::npos) << message;
   const fs::path short_row = temp_file("short_cov.txt", "1 0 0 0 1 0 0 0\n");
-  EXPECT_THROW(read_covariances(short_row), InputError);
+  EXPECT_THROW(read_covariances(short_row), rall::base::InputError);
 }
 
 TEST(TrajectoryIo, WrapAngle) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "rall/base/atomic_write.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/paper_tables.hpp"
 #include "rall/tools/pooled_tracking.hpp"
@@ -50,12 +51,12 @@ json track_report(const std::string& sequence, const std::string& filter,
 
 void write_run(const fs::path& track_dir, const std::string& name, const json& report,
                const std::vector<double>& trans, const std::vector<double>& rot) {
-  metrics::write_text_atomically(track_dir / name / "report.json", report.dump());
+  base::write_text_atomically(track_dir / name / "report.json", report.dump());
   std::string csv = "frame,distance_m,trans_error_m,rot_error_deg,gt_x_m,gt_y_m,gt_theta_rad\n";
   for (std::size_t i = 0; i < trans.size(); ++i)
     csv += std::to_string(i) + "," + std::to_string(i * 1.5) + "," + std::to_string(trans[i]) +
            "," + std::to_string(rot[i]) + ",0,0,0\n";
-  metrics::write_text_atomically(track_dir / name / "errors.csv", csv);
+  base::write_text_atomically(track_dir / name / "errors.csv", csv);
 }
 
 TEST(PaperTables, PooledRowsUseEveryFrameOfTheGroup) {
@@ -77,8 +78,7 @@ TEST(PaperTables, PooledRowsUseEveryFrameOfTheGroup) {
 
 TEST(PaperTables, MalformedErrorsCsvNamesFileAndLine) {
   const fs::path dir = fresh_dir("malformed");
-  metrics::write_text_atomically(dir / "errors.csv",
-                                 "frame,distance_m,trans,rot\n0,0,1,1\n1,x,2,2\n");
+  base::write_text_atomically(dir / "errors.csv", "frame,distance_m,trans,rot\n0,0,1,1\n1,x,2,2\n");
   try {
     read_errors_csv(dir / "errors.csv");
     FAIL() << "expected an input error";
@@ -158,7 +158,7 @@ TEST(PaperTables, MergeListsMissingRunsAndNeverFailsOnThem) {
                         {"report", "track/dcc-sim-02-ro/report.json"},
                         {"command", "y"},
                         {"meta", {{"method", "Our RO"}, {"model", ""}}}}}}};
-  metrics::write_text_atomically(runs / "plan.json", plan.dump());
+  base::write_text_atomically(runs / "plan.json", plan.dump());
   json report = track_report("oxford-sim-02", "ro", "none", nullptr);
   report["provenance"]["command"] = "/bin/rall track --out track/oxford-sim-02-ro";
   report["provenance"]["inputs"] = json::object();

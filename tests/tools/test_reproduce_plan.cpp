@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 
+#include "rall/base/atomic_write.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/provenance.hpp"
 #include "rall/tools/reproduce_plan.hpp"
@@ -28,8 +29,8 @@ fs::path fresh_dir(const std::string& name) {
 fs::path fake_models(const fs::path& root) {
   for (const char* name : {"quick-l12", "quick-l12-l3"}) {
     fs::create_directories(root / name);
-    metrics::write_text_atomically(root / name / "model.safetensors",
-                                   std::string("weights of ") + name);
+    base::write_text_atomically(root / name / "model.safetensors",
+                                std::string("weights of ") + name);
   }
   return root;
 }
@@ -123,13 +124,13 @@ void write_report(const fs::path& runs, const PlannedJob& job, const std::string
       {"provenance",
        {{"command", command},
         {"inputs", {{input.lexically_relative(runs).string(), sha256_file(input)}}}}}};
-  metrics::write_text_atomically(runs / job.report, report.dump());
+  base::write_text_atomically(runs / job.report, report.dump());
 }
 
 TEST(ReproducePlan, AJobIsFinishedOnlyWithItsCommandAndUnchangedInputs) {
   const fs::path runs = fresh_dir("finished");
   const fs::path input = runs / "sequences" / "s" / "sequence.json";
-  metrics::write_text_atomically(input, "{\"name\": \"s\"}");
+  base::write_text_atomically(input, "{\"name\": \"s\"}");
   PlannedJob job;
   job.id = "track-s-ro";
   job.args = {"track", "--sequence", "sequences/s", "--filter", "ro", "--out", "track/s-ro"};
@@ -146,7 +147,7 @@ TEST(ReproducePlan, AJobIsFinishedOnlyWithItsCommandAndUnchangedInputs) {
   EXPECT_FALSE(job_is_finished(other, runs, &why));
   EXPECT_EQ(why, "made by another command");
 
-  metrics::write_text_atomically(input, "{\"name\": \"changed\"}");
+  base::write_text_atomically(input, "{\"name\": \"changed\"}");
   EXPECT_FALSE(job_is_finished(job, runs, &why));
   EXPECT_NE(why.find("changed"), std::string::npos) << why;
 

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <string>
 
-#include "rall/metrics/input_error.hpp"
+#include "rall/base/input_error.hpp"
 #include "rall/tools/tracking_table.hpp"
 
 using namespace rall::tools;
@@ -131,7 +131,7 @@ class TrackingTable : public ::testing::Test {
   std::string build_error() const {
     try {
       build_tracking_table(runs_);
-    } catch (const rall::metrics::InputError& e) {
+    } catch (const rall::base::InputError& e) {
       return e.what();
     }
     return "";

@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "rall/metrics/input_error.hpp"
+#include "rall/base/input_error.hpp"
 #include "rall/tools/report_check.hpp"
 
 namespace rall::tools {
@@ -15,7 +15,7 @@ nlohmann::json read_json(const std::string& path) {
   try {
     return nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {
-    metrics::throw_input_error(path, 0, std::string("not valid JSON: ") + e.what());
+    base::throw_input_error(path, 0, std::string("not valid JSON: ") + e.what());
   }
 }
 

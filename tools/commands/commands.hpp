@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "rall/datasets/sim_params.hpp"
+#include "rall/sim/sim_params.hpp"
 
 namespace rall::tools {
 
@@ -34,6 +34,11 @@ struct TableRoArgs {
   int threads = 2;
 };
 int run_table_ro(const TableRoArgs& args);
+
+// `rall table tracking` (the work is tools/lib tracking_table.hpp's run_table_tracking).
+struct TableTrackingArgs {
+  std::string runs, out, paper;  // paper "": results/paper_values.json
+};
 
 struct CheckArgs {
   std::string baseline, report;
@@ -81,7 +86,7 @@ struct OdometryArgs {
 int run_odometry(const OdometryArgs& args);
 
 // Simulator parameters from a JSON file ("" gives the defaults); errors name the file.
-datasets::RadarSimParams load_sim_params(const std::string& path);
+sim::RadarSimParams load_sim_params(const std::string& path);
 
 // Exit 3 (a check failed) when a threshold is missed.
 int run_sim_compare(const SimCompareArgs& args);

@@ -12,6 +12,8 @@
 
 #include "commands.hpp"
 #include "commands/localization.hpp"
+#include "rall/base/atomic_write.hpp"
+#include "rall/core/png_write.hpp"
 #include "rall/core/progress.hpp"
 #include "rall/datasets/png_file.hpp"
 #include "rall/datasets/polar_to_cartesian.hpp"
@@ -19,9 +21,9 @@
 #include "rall/datasets/radar_texture_stats.hpp"
 #include "rall/datasets/sequence.hpp"
 #include "rall/datasets/simulated_sequence.hpp"
-#include "rall/datasets/world_generator.hpp"
 #include "rall/metrics/report.hpp"
 #include "rall/metrics/trajectory_io.hpp"
+#include "rall/sim/world_generator.hpp"
 #include "rall/tools/data_home.hpp"
 #include "rall/tools/map_overlay.hpp"
 #include "rall/tools/provenance.hpp"
@@ -52,9 +54,7 @@ nlohmann::json track_the_loop(const DemoArgs& args, const fs::path& out) {
   track.precision = args.precision;
   track.quiet = args.quiet;
   std::cout << "rall demo: localizing along the loop with " << track.weights << "\n";
-  run_track(track);
-  std::ifstream in(out / "track" / "report.json");
-  const nlohmann::json r = nlohmann::json::parse(in);
+  const nlohmann::json r = track_and_report(track);
   return {{"method", r.at("method")},     {"weights", track.weights},
           {"ate", r.at("ate")},           {"diverged", r.at("diverged")},
           {"recovery", r.at("recovery")}, {"timing_ms_per_frame", r.at("timing_ms_per_frame")},
@@ -73,13 +73,13 @@ std::vector<core::Pose2> dead_reckoning(const core::Pose2& start,
 int run_demo(const DemoArgs& args) {
   const auto started = std::chrono::steady_clock::now();
   const fs::path out(args.out);
-  datasets::WorldParams world_params;
+  sim::WorldParams world_params;
   world_params.seed = args.seed;
   world_params.frames = args.frames;
   std::cout << "rall demo: generating a world (seed " << args.seed << ", " << args.frames
             << " frames at 4 Hz)\n";
-  const datasets::GeneratedWorld world = datasets::generate_world(world_params);
-  datasets::write_generated_world(world, world_params, out / "world");
+  const sim::GeneratedWorld world = sim::generate_world(world_params);
+  sim::write_generated_world(world, world_params, out / "world");
 
   datasets::SimulationRequest request;
   request.name = "demo-world-" + std::to_string(args.seed);
@@ -88,7 +88,7 @@ int run_demo(const DemoArgs& args) {
   request.vegetation_png = out / "world/vegetation.png";
   request.route = world.gt;
   request.odometry = world.odometry;
-  request.sensor = datasets::cts350x();
+  request.sensor = core::cts350x();
   request.layout = "robotcar";
   request.first = 0;
   request.end = static_cast<int>(world.gt.size());
@@ -106,7 +106,7 @@ int run_demo(const DemoArgs& args) {
       metrics::evaluate_trajectory(datasets::to_trajectory(gt), datasets::to_trajectory(odom),
                                    std::nullopt, metrics::EvaluationOptions{});
   report["method"] = "odometry only (dead reckoning of the sequence's odom.txt)";
-  std::vector<datasets::PolarScan> sample;
+  std::vector<core::PolarScan> sample;
   for (std::size_t i = 0; i < sequence.size(); i += std::max<std::size_t>(1, sequence.size() / 8))
     sample.push_back(sequence.scan(i));
   nlohmann::json texture = datasets::to_json(datasets::compute_texture_stats(sample, {}));
@@ -121,7 +121,7 @@ int run_demo(const DemoArgs& args) {
       make_provenance({out / "world/map.png", out / "world/gt.txt", out / "world/odom.txt",
                        report["tracking"]["weights"].get<std::string>()},
                       "simulated");
-  metrics::write_text_atomically(out / "report.json", report.dump(2) + "\n");
+  base::write_text_atomically(out / "report.json", report.dump(2) + "\n");
 
   core::MapInfo info = core::read_map_json(sequence.map_json());
   const cv::Mat map = core::load_map_image(info);
@@ -138,7 +138,7 @@ int run_demo(const DemoArgs& args) {
       "frame " + std::to_string(shown) + ": simulated radar (yellow) on the map (blue)");
   cv::Mat picture;
   cv::hconcat(std::vector<cv::Mat>{tracks, radar}, picture);
-  datasets::write_png_atomically(out / "demo.png", picture);
+  core::write_png_atomically(out / "demo.png", picture);
 
   std::cout << "odometry alone:\n";
   print_summary(std::cout, report);

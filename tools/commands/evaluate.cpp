@@ -3,8 +3,9 @@
 
 #include "commands.hpp"
 #include "evaluate_plots.hpp"
+#include "rall/base/atomic_write.hpp"
+#include "rall/base/input_error.hpp"
 #include "rall/metrics/association.hpp"
-#include "rall/metrics/input_error.hpp"
 #include "rall/metrics/report.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/provenance.hpp"
@@ -119,7 +120,7 @@ int run_evaluate(const EvaluateArgs& args) {
          write_evaluation_plots(args.plot_dir, gt, est, options.ate_align, report, args.map))
       std::cout << "plot: " << file.string() << "\n";
   if (!args.out.empty()) {
-    metrics::write_text_atomically(args.out, report.dump(2) + "\n");
+    base::write_text_atomically(args.out, report.dump(2) + "\n");
     std::cout << "report: " << args.out << "\n";
   }
   return 0;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "rall/base/atomic_write.hpp"
 #include "rall/core/map_info.hpp"
 #include "rall/metrics/ate.hpp"
 #include "rall/metrics/trajectory_io.hpp"
@@ -55,7 +56,7 @@ void write_csv(const fs::path& path, const std::string& header,
     for (std::size_t c = 0; c < columns.size(); ++c) s << (c ? "," : "") << columns[c][r];
     s << "\n";
   }
-  metrics::write_text_atomically(path, s.str());
+  base::write_text_atomically(path, s.str());
 }
 
 }  // namespace

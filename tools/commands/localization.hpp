@@ -3,11 +3,13 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace rall::tools {
 
 struct TrainArgs {
   std::string stage = "l12", preset = "quick", train, train_frames = "0:7580", val_frames;
-  std::string init, out, options;
+  std::string init, out;
   std::string patch_init = "mismatch";
   bool init_full_model = false;
   long long steps = 20000;
@@ -42,6 +44,8 @@ struct TrackArgs {
   std::vector<double> kidnap = {15.0, 0.0, 10.0};
 };
 int run_track(const TrackArgs& args);
+// run_track's work: tracks, writes every output under args.out and returns report.json's content.
+nlohmann::json track_and_report(const TrackArgs& args);
 
 struct SearchArgs {
   std::string sequence, weights, preset, measurement = "net", frames, out;

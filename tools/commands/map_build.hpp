@@ -28,7 +28,7 @@ struct MapBuildArgs {
   std::vector<double> extrinsic;
 };
 
-// Throws metrics::InputError on bad input files, std::invalid_argument on bad arguments.
+// Throws base::InputError on bad input files, std::invalid_argument on bad arguments.
 int run_map_build(const MapBuildArgs& args);
 
 }  // namespace rall::tools

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "commands/commands.hpp"
+#include "rall/base/atomic_write.hpp"
 #include "rall/core/odometry/radar_odometry.hpp"
 #include "rall/core/progress.hpp"
 #include "rall/datasets/pose_file.hpp"
@@ -37,10 +38,8 @@ int run_odometry(const OdometryArgs& args) {
   double features_ms = 0.0, icp_ms = 0.0;
   core::Progress progress("odometry: frame", core::progress_mode(args.quiet));
   for (std::size_t i = 0; i < sequence.size(); ++i) {
-    const datasets::PolarScan scan = sequence.scan(i);
-    const core::RadarSweepView view{&scan.intensities, &scan.azimuths_rad, scan.range_res_m,
-                                    scan.azimuth_ccw};
-    const core::OdometryStep step = odometry.process(view);
+    const core::PolarScan scan = sequence.scan(i);
+    const core::OdometryStep step = odometry.process(scan);
     if (i > 0) {
       steps.push_back(step.step);
       covariances.push_back(step.covariance);
@@ -78,7 +77,7 @@ int run_odometry(const OdometryArgs& args) {
     report["sequence"] = sequence.description().name;
     report["provenance"] = make_provenance({fs::path(args.sequence) / "sequence.json"},
                                            sequence.description().radar_source);
-    metrics::write_text_atomically(args.report, report.dump(2) + "\n");
+    base::write_text_atomically(args.report, report.dump(2) + "\n");
     std::cout << "wrote " << args.report
               << " (radar_source: " << sequence.description().radar_source << ")\n";
   }

@@ -2,6 +2,7 @@
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "rall/core/png_write.hpp"
 #include "rall/datasets/png_file.hpp"
 #include "rall/datasets/polar_to_cartesian.hpp"
 #include "rall/datasets/radar_file.hpp"
@@ -16,10 +17,10 @@ core::Sampling parse_sampling(const std::string& name) {
   throw std::invalid_argument("unknown sampling '" + name + "' (expected bilinear or nearest)");
 }
 
-datasets::RadarSensor sensor_for(datasets::RadarFormat format, double range_res_m) {
+core::RadarSensor sensor_for(datasets::RadarFormat format, double range_res_m) {
   if (range_res_m <= 0.0) return datasets::default_sensor(format);
-  return format == datasets::RadarFormat::kRobotCar ? datasets::cts350x(range_res_m)
-                                                    : datasets::cir204h(range_res_m);
+  return format == datasets::RadarFormat::kRobotCar ? core::cts350x(range_res_m)
+                                                    : core::cir204h(range_res_m);
 }
 
 }  // namespace
@@ -28,8 +29,8 @@ int run_radar_to_cart(const RadarToCartArgs& args) {
   const datasets::RadarFormat format = args.format.empty()
                                            ? datasets::detect_radar_format(args.input)
                                            : datasets::parse_radar_format(args.format);
-  const datasets::RadarSensor sensor = sensor_for(format, args.range_res);
-  const datasets::PolarScan scan = datasets::read_radar_scan(args.input, format, sensor);
+  const core::RadarSensor sensor = sensor_for(format, args.range_res);
+  const core::PolarScan scan = datasets::read_radar_scan(args.input, format, sensor);
 
   datasets::CartesianGrid grid;
   grid.size_px = args.size;
@@ -37,7 +38,7 @@ int run_radar_to_cart(const RadarToCartArgs& args) {
   grid.sampling = parse_sampling(args.sampling);
   cv::Mat image = datasets::polar_to_cartesian(scan, grid);
   if (args.gain != 1.0) image.convertTo(image, CV_8UC1, args.gain);
-  datasets::write_png_atomically(args.out, image);
+  core::write_png_atomically(args.out, image);
 
   std::cout << "rall radar-to-cart: " << datasets::radar_format_name(format) << " scan "
             << scan.stamp_ns << " ns, " << scan.azimuth_count() << " azimuths x "

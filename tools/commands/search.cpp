@@ -4,9 +4,10 @@
 #include <iostream>
 #include <random>
 
+#include "commands/frame_span.hpp"
 #include "commands/localization.hpp"
 #include "commands/sequence_inputs.hpp"
-#include "commands/simulate.hpp"
+#include "rall/base/atomic_write.hpp"
 #include "rall/core/model_inputs.hpp"
 #include "rall/core/progress.hpp"
 #include "rall/core/tracking/offset_search.hpp"
@@ -86,7 +87,7 @@ int run_search(const SearchArgs& args) {
   std::vector<fs::path> hashed = {inputs.sequence().dir() / "sequence.json"};
   if (!args.weights.empty()) hashed.push_back(args.weights);
   report["provenance"] = make_provenance(hashed, inputs.sequence().description().radar_source);
-  metrics::write_text_atomically(args.out, report.dump(2) + "\n");
+  base::write_text_atomically(args.out, report.dump(2) + "\n");
   std::cout << "rall search: " << args.samples << " samples of " << report["sequence"]
             << ": mean abs error " << e.x_mean_abs_m << " m, " << e.y_mean_abs_m << " m, "
             << e.theta_mean_abs_deg << " deg -> " << args.out << "\n";

@@ -17,7 +17,7 @@ cv::Mat SequenceInputs::scan(int frame) {
   return (*scans_)(sequence_, static_cast<std::size_t>(frame));
 }
 
-cv::Mat SequenceInputs::scan(const datasets::PolarScan& polar) {
+cv::Mat SequenceInputs::scan(const core::PolarScan& polar) {
   return (*scans_)(polar);
 }
 

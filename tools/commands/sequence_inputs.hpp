@@ -24,7 +24,7 @@ class SequenceInputs {
 
   // Not thread-safe (the radar converter and on-demand rendering keep state).
   cv::Mat scan(int frame);
-  cv::Mat scan(const datasets::PolarScan& polar);
+  cv::Mat scan(const core::PolarScan& polar);
   cv::Mat augmented_scan(int frame, datasets::Augmentation augmentation, uint64_t key);
   cv::Mat map_crop(const core::Pose2& pose) const;
 

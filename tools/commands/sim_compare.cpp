@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "rall/base/atomic_write.hpp"
+#include "rall/core/png_write.hpp"
 #include "rall/datasets/png_file.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/provenance.hpp"
@@ -12,12 +14,12 @@
 
 namespace rall::tools {
 
-datasets::RadarSimParams load_sim_params(const std::string& path) {
+sim::RadarSimParams load_sim_params(const std::string& path) {
   if (path.empty()) return {};
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open the simulator parameters");
   try {
-    return datasets::sim_params_from_json(nlohmann::json::parse(in));
+    return sim::sim_params_from_json(nlohmann::json::parse(in));
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": " + e.what());
   }
@@ -151,11 +153,10 @@ int run_sim_compare(const SimCompareArgs& args) {
       "figures are not the datasets' radar";
   std::filesystem::create_directories(args.out);
   const auto json_path = std::filesystem::path(args.out) / "sim_vs_real.json";
-  metrics::write_text_atomically(json_path, result.report.dump(2) + "\n");
-  datasets::write_png_atomically(std::filesystem::path(args.out) / "sim_vs_real.png",
-                                 result.picture);
-  metrics::write_text_atomically(std::filesystem::path(args.out) / "sim_vs_real.md",
-                                 markdown_table(result.report));
+  base::write_text_atomically(json_path, result.report.dump(2) + "\n");
+  core::write_png_atomically(std::filesystem::path(args.out) / "sim_vs_real.png", result.picture);
+  base::write_text_atomically(std::filesystem::path(args.out) / "sim_vs_real.md",
+                              markdown_table(result.report));
   for (const char* block : {"mulran", "oxford"}) {
     const auto& b = result.report[block];
     std::cout << block << ": simulated vs real " << b["simulated_vs_real"].dump() << "\n"

@@ -5,6 +5,8 @@
 #include <iostream>
 
 #include "commands/commands.hpp"
+#include "commands/frame_span.hpp"
+#include "rall/base/atomic_write.hpp"
 #include "rall/core/map_info.hpp"
 #include "rall/core/progress.hpp"
 #include "rall/datasets/named_sequences.hpp"
@@ -18,36 +20,11 @@ namespace rall::tools {
 
 namespace fs = std::filesystem;
 
-std::pair<int, int> parse_frame_span(const std::string& text, int size) {
-  if (text.empty()) return {0, size};
-  const auto colon = text.find(':');
-  auto bad = [&](const std::string& why) {
-    throw std::invalid_argument("--frames '" + text + "': " + why);
-  };
-  if (colon == std::string::npos) bad("expected A:B (half-open, A included, B not)");
-  auto number = [&](const std::string& part, int fallback) {
-    if (part.empty()) return fallback;
-    std::size_t used = 0;
-    int v = 0;
-    try {
-      v = std::stoi(part, &used);
-    } catch (const std::exception&) {
-      bad("'" + part + "' is not a whole number");
-    }
-    if (used != part.size()) bad("'" + part + "' is not a whole number");
-    return v;
-  };
-  const int a = number(text.substr(0, colon), 0), b = number(text.substr(colon + 1), size);
-  if (a < 0 || b > size || b <= a)
-    bad("must satisfy 0 <= A < B <= " + std::to_string(size) + " (the route's poses)");
-  return {a, b};
-}
-
 namespace {
 
-datasets::RadarSensor sensor_by_name(const std::string& name) {
-  if (name == "cts350x") return datasets::cts350x();
-  if (name == "cir204h") return datasets::cir204h();
+core::RadarSensor sensor_by_name(const std::string& name) {
+  if (name == "cts350x") return core::cts350x();
+  if (name == "cir204h") return core::cir204h();
   throw std::invalid_argument("unknown sensor '" + name + "' (expected cts350x or cir204h)");
 }
 
@@ -128,7 +105,7 @@ int run_dataset_build(const DatasetBuildArgs& args) {
                                  {"frames", {r.first, r.end}},
                                  {"rendered", r.render_frames},
                                  {"provenance", make_provenance(inputs, "simulated")}};
-  metrics::write_text_atomically(fs::path(args.out) / "build_report.json", report.dump(2) + "\n");
+  base::write_text_atomically(fs::path(args.out) / "build_report.json", report.dump(2) + "\n");
   return rc;
 }
 

@@ -39,8 +39,4 @@ struct DatasetInfoArgs {
 };
 int run_dataset_info(const DatasetInfoArgs& args);
 
-// "A:B" (half-open; either side may be empty: start or end of the route) within [0, size).
-// Throws std::invalid_argument naming the text.
-std::pair<int, int> parse_frame_span(const std::string& text, int size);
-
 }  // namespace rall::tools

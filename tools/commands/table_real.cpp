@@ -10,11 +10,12 @@
 #include <opencv2/imgproc.hpp>
 #include "commands/commands.hpp"
 #include "rall/core/model_inputs.hpp"
+#include "rall/core/png_write.hpp"
 #include "rall/core/tracking/measurement_model.hpp"
 
+#include "rall/base/random.hpp"
 #include "rall/datasets/model_scan.hpp"
 #include "rall/datasets/png_file.hpp"
-#include "rall/datasets/sim_random.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/provenance.hpp"
 #include "rall/tools/real_radar_table.hpp"
@@ -99,7 +100,7 @@ std::vector<Block> make_blocks(const TableRealArgs& args, core::Precision precis
 // The offsets of scan s: uniform per axis over the block's range, the same for every method.
 std::vector<core::Pose2> draw_offsets(const core::ModelConfig& c, uint64_t seed, int place,
                                       int scan, int count) {
-  datasets::SimRandom rng(datasets::stream_seed(seed, kOffsetStream, place * 100000 + scan));
+  base::Random rng(base::stream_seed(seed, kOffsetStream, place * 100000 + scan));
   std::vector<core::Pose2> out;
   for (int k = 0; k < count; ++k) {
     core::Pose2 d;
@@ -117,7 +118,7 @@ struct SourceResult {
 };
 
 SourceResult measure_scans(Method& m, const RealScanSet& set,
-                           const std::vector<datasets::PolarScan>& scans,
+                           const std::vector<core::PolarScan>& scans,
                            const std::vector<std::vector<core::Pose2>>& offsets) {
   SourceResult r;
   std::unique_ptr<datasets::ModelScanImages> images;
@@ -162,7 +163,7 @@ cv::Mat labelled_tile(const cv::Mat& model_image, const std::string& text) {
 // real_radar.png: per place, its first scan as each distinct scan filter makes the model's
 // input, real and simulated, beside the map crop at the truth.
 cv::Mat inputs_picture(const std::vector<Block>& blocks, const std::vector<RealScanSet>& places,
-                       const std::vector<std::vector<datasets::PolarScan>>& simulated) {
+                       const std::vector<std::vector<core::PolarScan>>& simulated) {
   std::vector<core::ModelConfig> configs;
   for (const Block& b : blocks)
     for (const Method& m : b.methods) {
@@ -207,8 +208,8 @@ int run_table_real(const TableRealArgs& args) {
                                      load_mulran_sample(args.data)};
   for (const std::string& dir : args.sequences)
     places.push_back(load_real_sequence(dir, args.sequence_frames));
-  const datasets::RadarSimParams sim_params;
-  std::vector<std::vector<datasets::PolarScan>> simulated;
+  const sim::RadarSimParams sim_params;
+  std::vector<std::vector<core::PolarScan>> simulated;
   std::vector<fs::path> inputs;
   for (const RealScanSet& p : places) {
     simulated.push_back(simulate_at_poses(p, sim_params, args.seed));
@@ -221,7 +222,7 @@ int run_table_real(const TableRealArgs& args) {
       p.ground_truth["per_scan_map_correlation_check"] = check_poses_by_map_correlation(p);
 
   nlohmann::json report;
-  report["sim_params"] = datasets::to_json(sim_params);
+  report["sim_params"] = sim::to_json(sim_params);
   report["sim_seed"] = args.seed;
   report["offset_seed"] = args.seed;
   report["threads"] = args.threads;
@@ -283,7 +284,7 @@ int run_table_real(const TableRealArgs& args) {
   const fs::path out(args.out);
   fs::create_directories(out);
   write_table_files(out, "real_radar", report, real_radar_document(report));
-  datasets::write_png_atomically(out / "real_radar.png", inputs_picture(blocks, places, simulated));
+  core::write_png_atomically(out / "real_radar.png", inputs_picture(blocks, places, simulated));
   std::cout << "rall table real: " << (out / "real_radar.json").string() << ", "
             << (out / "real_radar.md").string() << ", " << (out / "real_radar.tex").string()
             << "\n";

@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "rall/metrics/input_error.hpp"
+#include "rall/base/input_error.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/data_home.hpp"
 #include "rall/tools/provenance.hpp"
@@ -29,7 +29,7 @@ nlohmann::json load_paper_values(const std::string& requested, std::vector<fs::p
     inputs.push_back(path);
     return values;
   } catch (const nlohmann::json::exception& e) {
-    metrics::throw_input_error(path.string(), 0, std::string("not valid JSON: ") + e.what());
+    base::throw_input_error(path.string(), 0, std::string("not valid JSON: ") + e.what());
   }
 }
 

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "rall/base/atomic_write.hpp"
 #include "rall/datasets/pose_file.hpp"
 #include "rall/metrics/report.hpp"
 #include "rall/metrics/stats.hpp"
@@ -26,7 +27,7 @@ struct ErrorsAlong {
   std::vector<double> distance_m, trans_m, rot_deg;
 };
 
-ErrorsAlong errors_along(const TrackRecord& r) {
+ErrorsAlong errors_along(const core::TrackRecord& r) {
   ErrorsAlong e;
   double d = 0;
   for (std::size_t i = 0; i < r.gt.size(); ++i) {
@@ -53,20 +54,20 @@ nlohmann::json divergence(const ErrorsAlong& e, double bound_m, double frames_ne
           {"first_diverged_frame", first_frame >= 0 ? nlohmann::json(first_frame) : nullptr}};
 }
 
-nlohmann::json timing_summary(const std::vector<FrameTiming>& t) {
+nlohmann::json timing_summary(const std::vector<core::FrameTiming>& t) {
   auto mean_of = [&](auto field) {
     double s = 0;
-    for (const FrameTiming& f : t) s += field(f);
+    for (const core::FrameTiming& f : t) s += field(f);
     return t.empty() ? 0.0 : s / t.size();
   };
-  const double total = mean_of([](const FrameTiming& f) { return f.pipeline_ms(); });
-  return {{"odometry", mean_of([](const FrameTiming& f) { return f.odometry_ms; })},
-          {"inputs", mean_of([](const FrameTiming& f) { return f.inputs_ms; })},
-          {"measurement", mean_of([](const FrameTiming& f) { return f.measurement_ms; })},
-          {"filter", mean_of([](const FrameTiming& f) { return f.filter_ms; })},
-          {"search", mean_of([](const FrameTiming& f) { return f.search_ms; })},
+  const double total = mean_of([](const core::FrameTiming& f) { return f.pipeline_ms(); });
+  return {{"odometry", mean_of([](const core::FrameTiming& f) { return f.odometry_ms; })},
+          {"inputs", mean_of([](const core::FrameTiming& f) { return f.inputs_ms; })},
+          {"measurement", mean_of([](const core::FrameTiming& f) { return f.measurement_ms; })},
+          {"filter", mean_of([](const core::FrameTiming& f) { return f.filter_ms; })},
+          {"search", mean_of([](const core::FrameTiming& f) { return f.search_ms; })},
           {"total", total},
-          {"io_excluded", mean_of([](const FrameTiming& f) { return f.io_ms; })},
+          {"io_excluded", mean_of([](const core::FrameTiming& f) { return f.io_ms; })},
           {"hz", total > 0 ? 1000.0 / total : 0.0}};
 }
 
@@ -86,30 +87,31 @@ nlohmann::json nis_summary(const std::vector<double>& nis) {
           {"chi2_95_bound", kChi2ThreeDof95}};
 }
 
-void write_timings_csv(const fs::path& path, const std::vector<FrameTiming>& t, int first) {
+void write_timings_csv(const fs::path& path, const std::vector<core::FrameTiming>& t, int first) {
   std::ostringstream s;
   s << "frame,io_ms,odometry_ms,inputs_ms,measurement_ms,filter_ms,search_ms,pipeline_ms\n";
   for (std::size_t i = 0; i < t.size(); ++i)
     s << first + static_cast<int>(i) << "," << t[i].io_ms << "," << t[i].odometry_ms << ","
       << t[i].inputs_ms << "," << t[i].measurement_ms << "," << t[i].filter_ms << ","
       << t[i].search_ms << "," << t[i].pipeline_ms() << "\n";
-  metrics::write_text_atomically(path, s.str());
+  base::write_text_atomically(path, s.str());
 }
 
 // Per frame: distance travelled, errors and the GT pose, so that pooled statistics and plots
 // need neither the sequence nor its map.
-void write_errors_csv(const fs::path& path, const TrackRecord& r, const ErrorsAlong& e, int first) {
+void write_errors_csv(const fs::path& path, const core::TrackRecord& r, const ErrorsAlong& e,
+                      int first) {
   std::ostringstream s;
   s.precision(10);
   s << "frame,distance_m,trans_error_m,rot_error_deg,gt_x_m,gt_y_m,gt_theta_rad\n";
   for (std::size_t i = 0; i < e.trans_m.size(); ++i)
     s << first + static_cast<int>(i) << "," << e.distance_m[i] << "," << e.trans_m[i] << ","
       << e.rot_deg[i] << "," << r.gt[i].x << "," << r.gt[i].y << "," << r.gt[i].theta << "\n";
-  metrics::write_text_atomically(path, s.str());
+  base::write_text_atomically(path, s.str());
 }
 
 void write_pictures(const fs::path& out, const SequenceInputs& inputs, const TrackMethod& method,
-                    const TrackRecord& record, const ErrorsAlong& errors) {
+                    const core::TrackRecord& record, const ErrorsAlong& errors) {
   const std::string name = inputs.sequence().description().name;
   const cv::Mat picture = draw_tracks_on_map(
       inputs.map(), inputs.map_info(),
@@ -120,7 +122,7 @@ void write_pictures(const fs::path& out, const SequenceInputs& inputs, const Tra
   MapTrack coloured{method.label + " (colour: translation error)", record.estimates,
                     cv::Scalar(0, 0, 230)};
   coloured.colour_values = errors.trans_m;
-  coloured.colour_max = record.config.offset_range_m;  // the divergence bound
+  coloured.colour_max = method.config.offset_range_m;  // the divergence bound
   coloured.colour_label = "translation error [m]";
   const cv::Mat by_error =
       draw_tracks_on_map(inputs.map(), inputs.map_info(),
@@ -137,9 +139,9 @@ void write_pictures(const fs::path& out, const SequenceInputs& inputs, const Tra
 
 }  // namespace
 
-void write_track_outputs(const fs::path& out, const SequenceInputs& inputs,
-                         const TrackMethod& method, const TrackRecord& record, int first, int end,
-                         double diverge_frames) {
+nlohmann::json write_track_outputs(const fs::path& out, const SequenceInputs& inputs,
+                                   const TrackMethod& method, const core::TrackRecord& record,
+                                   int first, int end, double diverge_frames) {
   fs::create_directories(out);
   datasets::write_pose2_file(out / "est.txt", record.estimates);
   // The same estimate for evo and the KITTI tools: TUM with the frames' radar stamps (z = 0).
@@ -159,7 +161,7 @@ void write_track_outputs(const fs::path& out, const SequenceInputs& inputs,
   nlohmann::json report = metrics::evaluate_trajectory(
       datasets::to_trajectory(record.gt), datasets::to_trajectory(record.estimates),
       record.covariances, metrics::EvaluationOptions{});
-  const nlohmann::json div = divergence(errors, record.config.offset_range_m, diverge_frames);
+  const nlohmann::json div = divergence(errors, method.config.offset_range_m, diverge_frames);
   report["sequence"] = d.name;
   report["radar_source"] = d.radar_source;
   report["method"] = {{"filter", method.filter},
@@ -174,7 +176,7 @@ void write_track_outputs(const fs::path& out, const SequenceInputs& inputs,
                       {"odom_sigma_m", method.odom_sigma_m},
                       {"odom_sigma_deg", method.odom_sigma_deg},
                       {"weights", method.weights}};
-  report["config"] = core::to_json(record.config);
+  report["config"] = core::to_json(method.config);
   report["frame_range"] = {first, end};
   report["diverged"] = div["diverged"];
   report["divergence"] = div;
@@ -186,13 +188,14 @@ void write_track_outputs(const fs::path& out, const SequenceInputs& inputs,
   if (!method.weights.empty()) inputs_hashed.push_back(method.weights);
   report["provenance"] = make_provenance(inputs_hashed, d.radar_source);
   write_pictures(out, inputs, method, record, errors);
-  metrics::write_text_atomically(out / "report.json", report.dump(2) + "\n");
+  base::write_text_atomically(out / "report.json", report.dump(2) + "\n");
   std::cout << "rall track: " << d.name << " frames " << first << ":" << end << ", " << method.label
             << ": ATE RMSE " << report["ate"]["trans_rmse_m"].get<double>() << " m, "
             << report["ate"]["rot_rmse_deg"].get<double>() << " deg"
             << (div["diverged"].get<bool>() ? " (DIVERGED)" : "") << ", "
             << report["timing_ms_per_frame"]["total"].get<double>() << " ms/frame -> "
             << (out / "report.json").string() << " (radar_source: " << d.radar_source << ")\n";
+  return report;
 }
 
 }  // namespace rall::tools

@@ -8,36 +8,16 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include "commands/sequence_inputs.hpp"
 #include "rall/core/model_config.hpp"
-#include "rall/core/pose2.hpp"
+#include "rall/core/tracking/track_sequence.hpp"
 
 namespace rall::tools {
 
-struct FrameTiming {
-  double io_ms = 0;           // reading (or rendering) the radar frame: not part of the pipeline
-  double odometry_ms = 0;     // ICP radar odometry
-  double inputs_ms = 0;       // scan to cartesian + map crop at the model's size
-  double measurement_ms = 0;  // the measurement model (networks or MAD)
-  double filter_ms = 0;       // predict + update
-  double search_ms = 0;       // large-offset search of a recovery (0 on most frames)
-  double pipeline_ms() const {
-    return odometry_ms + inputs_ms + measurement_ms + filter_ms + search_ms;
-  }
-};
-
-struct TrackRecord {
-  core::ModelConfig config;
-  std::vector<core::Pose2> estimates, gt;
-  std::vector<Eigen::Matrix3d> covariances;
-  std::vector<double> nis;      // Kalman updates only
-  std::vector<int> recoveries;  // frames where the large-offset search restarted the filter
-  std::vector<FrameTiming> timings;
-};
-
 struct TrackMethod {
+  core::ModelConfig config;  // of the measurement (its offset range bounds the divergence test)
   std::string filter, measurement, training, label, odometry, weights;
   int particles = 0;
   int threads = 0;        // torch threads of the measurement
@@ -46,8 +26,9 @@ struct TrackMethod {
   double odom_sigma_m = 0, odom_sigma_deg = 0;
 };
 
-void write_track_outputs(const std::filesystem::path& out, const SequenceInputs& inputs,
-                         const TrackMethod& method, const TrackRecord& record, int first, int end,
-                         double diverge_frames);
+// Writes every output and returns report.json's content.
+nlohmann::json write_track_outputs(const std::filesystem::path& out, const SequenceInputs& inputs,
+                                   const TrackMethod& method, const core::TrackRecord& record,
+                                   int first, int end, double diverge_frames);
 
 }  // namespace rall::tools

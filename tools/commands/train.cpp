@@ -4,9 +4,10 @@
 #include <iostream>
 #include <numeric>
 
+#include "commands/frame_span.hpp"
 #include "commands/localization.hpp"
 #include "commands/sequence_inputs.hpp"
-#include "commands/simulate.hpp"
+#include "rall/base/atomic_write.hpp"
 #include "rall/core/training/trainer.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/line_plot.hpp"
@@ -141,7 +142,7 @@ int run_train(const TrainArgs& args) {
                                  {"best_step", result.best_step},
                                  {"model", (fs::path(args.out) / "model.safetensors").string()},
                                  {"provenance", make_provenance(hashed, data.radar_source)}};
-  metrics::write_text_atomically(fs::path(args.out) / "train_report.json", report.dump(2) + "\n");
+  base::write_text_atomically(fs::path(args.out) / "train_report.json", report.dump(2) + "\n");
   std::cout << "rall train: " << result.steps_done << " steps"
             << (result.early_stopped ? " (stopped: validation error plateaued)" : "")
             << ", best validation error " << result.best_validation_error << " at step "

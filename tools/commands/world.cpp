@@ -7,9 +7,9 @@
 #include <iostream>
 #include <sstream>
 
-#include "rall/datasets/world_generator.hpp"
 #include "rall/metrics/kitti_drift.hpp"
 #include "rall/metrics/trajectory_io.hpp"
+#include "rall/sim/world_generator.hpp"
 
 namespace rall::tools {
 
@@ -23,7 +23,7 @@ metrics::Trajectory trajectory_of(const std::vector<core::Pose2>& poses) {
 }
 
 // The odometry's drift: KITTI figures and where dead reckoning ends against the last GT pose.
-std::string drift_summary(const datasets::GeneratedWorld& w) {
+std::string drift_summary(const sim::GeneratedWorld& w) {
   const metrics::Trajectory gt = trajectory_of(w.gt);
   std::vector<metrics::OdometryStep> steps;
   for (const core::Pose2& s : w.odometry) steps.push_back({s.x, s.y, s.theta});
@@ -44,16 +44,16 @@ std::string drift_summary(const datasets::GeneratedWorld& w) {
 }  // namespace
 
 int run_world(const WorldArgs& args) {
-  datasets::WorldParams params =
-      args.params.empty() ? datasets::WorldParams{} : datasets::load_world_params(args.params);
+  sim::WorldParams params =
+      args.params.empty() ? sim::WorldParams{} : sim::load_world_params(args.params);
   if (args.seed) params.seed = *args.seed;
   if (args.frames) params.frames = *args.frames;
 
   const auto start = std::chrono::steady_clock::now();
-  const datasets::GeneratedWorld world = datasets::generate_world(params);
+  const sim::GeneratedWorld world = sim::generate_world(params);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  datasets::write_generated_world(world, params, args.out);
+  sim::write_generated_world(world, params, args.out);
 
   const auto [vmin, vmax] =
       std::minmax_element(world.speed_m_per_s.begin(), world.speed_m_per_s.end());

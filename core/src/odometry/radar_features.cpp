@@ -99,14 +99,12 @@ void validate(const RadarFeatureParams& p) {
   if (!(p.grid_size_m >= 0)) fail("grid_size_m", "must be >= 0");
 }
 
-RadarFeatures extract_radar_features(const RadarSweepView& sweep, const RadarFeatureParams& p) {
-  if (sweep.intensities == nullptr || sweep.azimuths_rad == nullptr)
-    throw std::invalid_argument("radar sweep: intensities and azimuths must be set");
-  const cv::Mat& image = *sweep.intensities;
+RadarFeatures extract_radar_features(const PolarScan& sweep, const RadarFeatureParams& p) {
+  const cv::Mat& image = sweep.intensities;
   if (image.type() != CV_8UC1)
     throw std::invalid_argument("radar sweep: intensities must be CV_8UC1");
-  if (int(sweep.azimuths_rad->size()) != image.rows)
-    throw std::invalid_argument("radar sweep: " + std::to_string(sweep.azimuths_rad->size()) +
+  if (int(sweep.azimuths_rad.size()) != image.rows)
+    throw std::invalid_argument("radar sweep: " + std::to_string(sweep.azimuths_rad.size()) +
                                 " azimuths for " + std::to_string(image.rows) + " rows");
   if (!(sweep.range_res_m > 0)) throw std::invalid_argument("radar sweep: range_res_m <= 0");
 
@@ -124,7 +122,7 @@ RadarFeatures extract_radar_features(const RadarSweepView& sweep, const RadarFea
   std::vector<int> kept;
   for (int i = 0; i < image.rows; ++i) {
     azimuth_peaks(image.ptr<uint8_t>(i), j0, j1, p, nms_bins, candidates, kept);
-    const double a = (*sweep.azimuths_rad)[i];
+    const double a = sweep.azimuths_rad[i];
     const double c = std::cos(a), s = side * std::sin(a);
     const float fraction = float((i + 0.5) / image.rows);
     for (int j : kept) {

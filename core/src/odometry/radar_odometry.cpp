@@ -159,7 +159,7 @@ IcpResult RadarOdometry::best_start(const RadarFeatures& features, const std::ve
   return best;
 }
 
-OdometryStep RadarOdometry::process(const RadarSweepView& sweep) {
+OdometryStep RadarOdometry::process(const PolarScan& sweep) {
   const auto start = Clock::now();
   State& st = *state_;
   OdometryStep out;

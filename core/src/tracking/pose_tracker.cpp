@@ -25,25 +25,41 @@ double uniform_grid_variance(double range, int steps) {
 
 }  // namespace
 
+TrackingFilter tracking_filter_from_name(const std::string& name) {
+  if (name == "kf") return TrackingFilter::kKalman;
+  if (name == "mcl") return TrackingFilter::kParticle;
+  if (name == "ro") return TrackingFilter::kOdometryOnly;
+  throw std::invalid_argument("tracker filter must be kf, mcl or ro, got '" + name + "'");
+}
+
+std::string tracking_filter_name(TrackingFilter filter) {
+  switch (filter) {
+    case TrackingFilter::kKalman:
+      return "kf";
+    case TrackingFilter::kParticle:
+      return "mcl";
+    case TrackingFilter::kOdometryOnly:
+      return "ro";
+  }
+  throw std::invalid_argument("unknown tracking filter");
+}
+
 PoseTracker::PoseTracker(const PoseTrackerParams& params, MeasurementModel* model, MapCropFn crop)
     : params_(params), model_(model), crop_(std::move(crop)), pf_(params.particles) {
-  if (params_.filter != "kf" && params_.filter != "mcl" && params_.filter != "ro")
-    throw std::invalid_argument("tracker filter must be kf, mcl or ro, got '" + params_.filter +
-                                "'");
-  if (params_.filter != "ro" && (!model_ || !crop_))
-    throw std::invalid_argument("tracker: filter " + params_.filter +
+  if (params_.filter != TrackingFilter::kOdometryOnly && (!model_ || !crop_))
+    throw std::invalid_argument("tracker: filter " + tracking_filter_name(params_.filter) +
                                 " needs a measurement model and a map");
 }
 
 void PoseTracker::initialize(const Pose2& pose) {
   kf_.initialize(pose, params_.initial_covariance);
-  if (params_.filter == "mcl") pf_.initialize(pose, params_.initial_covariance);
+  if (params_.filter == TrackingFilter::kParticle) pf_.initialize(pose, params_.initial_covariance);
   lost_streak_ = 0;
 }
 
 void PoseTracker::kidnap(const Pose2& pose) {
   kf_.initialize(pose, kf_.covariance());
-  if (params_.filter == "mcl") pf_.initialize(pose, params_.initial_covariance);
+  if (params_.filter == TrackingFilter::kParticle) pf_.initialize(pose, params_.initial_covariance);
 }
 
 bool PoseTracker::lost(double nis, const OffsetMeasurement& m) const {
@@ -58,7 +74,7 @@ bool PoseTracker::lost(double nis, const OffsetMeasurement& m) const {
 TrackerStep PoseTracker::process(const std::optional<Pose2>& odometry_step,
                                  const std::function<cv::Mat()>& scan_image) {
   TrackerStep out;
-  const bool mcl = params_.filter == "mcl";
+  const bool mcl = params_.filter == TrackingFilter::kParticle;
   auto t0 = Clock::now();
   if (odometry_step) {
     if (mcl)
@@ -67,7 +83,7 @@ TrackerStep PoseTracker::process(const std::optional<Pose2>& odometry_step,
       kf_.predict(*odometry_step, params_.step_covariance);
   }
   out.filter_ms = ms_since(t0);
-  if (params_.filter != "ro") {
+  if (params_.filter != TrackingFilter::kOdometryOnly) {
     t0 = Clock::now();
     const Pose2 prior = mcl ? pf_.reference_pose() : kf_.mean();
     const cv::Mat scan = scan_image();

@@ -4,19 +4,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "rall/base/atomic_write.hpp"
+
 namespace rall::core::training {
 
 namespace fs = std::filesystem;
-
-void write_text_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
-}
 
 bool has_checkpoint(const fs::path& out_dir) {
   return fs::exists(out_dir / "checkpoint.json");
@@ -35,7 +27,7 @@ void save_checkpoint(const fs::path& out_dir, nn::RallNet& net, torch::optim::Op
                             {"options", state.options},
                             {"model", "checkpoint.safetensors"},
                             {"optimizer", "checkpoint.optim.pt"}};
-  write_text_atomically(out_dir / "checkpoint.json", j.dump(1) + "\n");
+  base::write_text_atomically(out_dir / "checkpoint.json", j.dump(1) + "\n");
 }
 
 CheckpointState load_checkpoint(const fs::path& out_dir, nn::RallNet& net,
@@ -85,7 +77,7 @@ void truncate_log(const fs::path& log, int64_t step) {
     }
   }
   in.close();
-  write_text_atomically(log, kept.str());
+  base::write_text_atomically(log, kept.str());
 }
 
 }  // namespace rall::core::training

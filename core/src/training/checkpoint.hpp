@@ -12,8 +12,6 @@
 
 namespace rall::core::training {
 
-void write_text_atomically(const std::filesystem::path& path, const std::string& text);
-
 struct CheckpointState {
   int64_t step = 0;  // steps done
   double best_validation_error = 1e300;

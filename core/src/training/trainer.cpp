@@ -12,8 +12,9 @@
 
 #include "checkpoint.hpp"
 #include "optimizer.hpp"
+#include "rall/base/atomic_write.hpp"
+#include "rall/core/filter/kalman_filter.hpp"
 #include "rall/core/model_inputs.hpp"
-#include "rall/core/nn/kalman_filter.hpp"
 #include "rall/core/nn/rall_net.hpp"
 #include "rall/core/progress.hpp"
 #include "training_samples.hpp"
@@ -113,16 +114,16 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
   } else {
     std::remove(log_path.c_str());
   }
-  write_text_atomically(run.out_dir / "config.json", to_json(config).dump(2) + "\n");
-  write_text_atomically(run.out_dir / "training.json",
-                        nlohmann::json{{"options", to_json(o)},
-                                       {"data", data.description},
-                                       {"radar_source", data.radar_source},
-                                       {"train_frames", data.train_frames.size()},
-                                       {"validation_frames", data.validation_frames.size()},
-                                       {"init_weights", run.init_weights.string()}}
-                                .dump(2) +
-                            "\n");
+  base::write_text_atomically(run.out_dir / "config.json", to_json(config).dump(2) + "\n");
+  base::write_text_atomically(run.out_dir / "training.json",
+                              nlohmann::json{{"options", to_json(o)},
+                                             {"data", data.description},
+                                             {"radar_source", data.radar_source},
+                                             {"train_frames", data.train_frames.size()},
+                                             {"validation_frames", data.validation_frames.size()},
+                                             {"init_weights", run.init_weights.string()}}
+                                      .dump(2) +
+                                  "\n");
 
   // The validation set, drawn once and kept in memory.
   std::vector<OffsetBatch> validation;

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "rall/base/random.hpp"
+
 namespace rall::core::training {
 
 namespace {
@@ -11,10 +13,7 @@ constexpr uint64_t kValidationStream = 0x76616c69;
 constexpr uint64_t kAugmentStream = 0x61756720;
 
 uint64_t splitmix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
+  return base::splitmix64(x);  // x is the state, advanced on this copy
 }
 
 // The one derivation of every per-sample draw: engines and augmentation keys alike.

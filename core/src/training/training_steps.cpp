@@ -2,8 +2,8 @@
 
 #include <stdexcept>
 
+#include "rall/core/filter/kalman_filter.hpp"
 #include "rall/core/model_inputs.hpp"
-#include "rall/core/nn/kalman_filter.hpp"
 
 namespace rall::core::training {
 

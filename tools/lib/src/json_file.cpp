@@ -2,17 +2,17 @@
 
 #include <fstream>
 
-#include "rall/metrics/input_error.hpp"
+#include "rall/base/input_error.hpp"
 
 namespace rall::tools {
 
 nlohmann::json read_json_file(const std::filesystem::path& path, const std::string& what) {
   std::ifstream in(path);
-  if (!in) metrics::throw_input_error(path.string(), 0, what + " not found or unreadable");
+  if (!in) base::throw_input_error(path.string(), 0, what + " not found or unreadable");
   try {
     return nlohmann::json::parse(in);
   } catch (const nlohmann::json::parse_error& e) {
-    metrics::throw_input_error(path.string(), 0, std::string("not valid JSON: ") + e.what());
+    base::throw_input_error(path.string(), 0, std::string("not valid JSON: ") + e.what());
   }
 }
 

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "rall/base/atomic_write.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 
 namespace rall::tools {
@@ -13,7 +14,7 @@ void write_picture_png(const std::filesystem::path& path, const cv::Mat& image) 
   std::vector<uint8_t> encoded;
   if (!cv::imencode(".png", image, encoded, {cv::IMWRITE_PNG_COMPRESSION, 9}))
     throw std::runtime_error("cannot encode a PNG for " + path.string());
-  metrics::write_text_atomically(path, std::string(encoded.begin(), encoded.end()));
+  base::write_text_atomically(path, std::string(encoded.begin(), encoded.end()));
 }
 
 }  // namespace rall::tools

@@ -6,7 +6,7 @@
 #include <map>
 #include <sstream>
 
-#include "rall/metrics/input_error.hpp"
+#include "rall/base/input_error.hpp"
 #include "rall/tools/paper_tables.hpp"
 #include "rall/tools/tracking_table.hpp"
 
@@ -17,7 +17,7 @@ using nlohmann::json;
 
 FrameErrors read_errors_csv(const fs::path& path) {
   std::ifstream in(path);
-  if (!in) metrics::throw_input_error(path.string(), 0, "cannot read");
+  if (!in) base::throw_input_error(path.string(), 0, "cannot read");
   FrameErrors e;
   std::string line;
   std::size_t number = 0;
@@ -31,12 +31,12 @@ FrameErrors read_errors_csv(const fs::path& path) {
       try {
         values.push_back(std::stod(cell));
       } catch (const std::exception&) {
-        metrics::throw_input_error(path.string(), number, "not a number: '" + cell + "'");
+        base::throw_input_error(path.string(), number, "not a number: '" + cell + "'");
       }
     }
     if (values.size() < 4)
-      metrics::throw_input_error(path.string(), number,
-                                 "expected frame,distance_m,trans_error_m,rot_error_deg,...");
+      base::throw_input_error(path.string(), number,
+                              "expected frame,distance_m,trans_error_m,rot_error_deg,...");
     e.distance_m.push_back(values[1]);
     e.trans_m.push_back(values[2]);
     e.rot_deg.push_back(values[3]);

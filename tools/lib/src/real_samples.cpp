@@ -2,16 +2,16 @@
 
 #include <algorithm>
 
+#include "rall/base/input_error.hpp"
 #include "rall/core/map_info.hpp"
 #include "rall/datasets/mulran_radar.hpp"
 #include "rall/datasets/pose_file.hpp"
 #include "rall/datasets/radar_map_alignment.hpp"
-#include "rall/datasets/radar_simulator.hpp"
 #include "rall/datasets/robotcar_odometry.hpp"
 #include "rall/datasets/robotcar_radar.hpp"
 #include "rall/datasets/sequence.hpp"
-#include "rall/datasets/sim_world.hpp"
-#include "rall/metrics/input_error.hpp"
+#include "rall/sim/radar_simulator.hpp"
+#include "rall/sim/sim_world.hpp"
 
 namespace rall::tools {
 
@@ -25,14 +25,13 @@ constexpr double kRefinedPoseUncertaintyM = 0.5;
 constexpr double kRefinedPoseUncertaintyDeg = 1.5;
 
 fs::path require(const fs::path& path) {
-  if (!fs::exists(path))
-    metrics::throw_input_error(path.string(), 0, "missing (real radar sample)");
+  if (!fs::exists(path)) base::throw_input_error(path.string(), 0, "missing (real radar sample)");
   return path;
 }
 
 // A set on one of the release's maps, its world route the release GT file `gt_file`.
 RealScanSet release_set(const std::string& name, const std::string& dataset,
-                        const datasets::RadarSensor& sensor, const fs::path& data,
+                        const core::RadarSensor& sensor, const fs::path& data,
                         const std::string& png, const std::array<double, 4>& abcd,
                         const std::string& gt_file) {
   RealScanSet set;
@@ -71,7 +70,7 @@ nlohmann::json refinement_json(const std::string& gt_file, int gt_line,
 RealScanSet load_robotcar_sample(const fs::path& data) {
   const std::string gt_file = "gt_poses/RobotCar/pose_xy_02.txt";
   constexpr int kGtLine = 4379;
-  RealScanSet set = release_set("robotcar-sample", "RobotCar", datasets::cts350x(), data,
+  RealScanSet set = release_set("robotcar-sample", "RobotCar", core::cts350x(), data,
                                 "oxford_laser_map.png", {-800, 1200, -500, 1500}, gt_file);
   const fs::path sample = data / "robotcar-sample";
   std::vector<int64_t> stamps;
@@ -97,7 +96,7 @@ RealScanSet load_robotcar_sample(const fs::path& data) {
 
 RealScanSet load_mulran_sample(const fs::path& data) {
   const std::string gt_file = "gt_poses/MulRan/pose_dcc_01.txt";
-  RealScanSet set = release_set("mulran-sample", "MulRan", datasets::cir204h(), data,
+  RealScanSet set = release_set("mulran-sample", "MulRan", core::cir204h(), data,
                                 "laser_map_dcc.png", {-200, 600, -200, 600}, gt_file);
   const fs::path ray = require(data / "mulran-sample/ray/1564718976161407002.csv");
   set.inputs.push_back(ray);
@@ -113,8 +112,8 @@ RealScanSet load_real_sequence(const fs::path& dir, int max_frames) {
   const datasets::Sequence sequence = datasets::Sequence::open(dir);
   const auto& d = sequence.description();
   if (d.radar_source != "real")
-    metrics::throw_input_error((dir / "sequence.json").string(), 0,
-                               "radar_source is '" + d.radar_source + "', expected real");
+    base::throw_input_error((dir / "sequence.json").string(), 0,
+                            "radar_source is '" + d.radar_source + "', expected real");
   RealScanSet set;
   set.name = d.name;
   set.dataset = d.layout == "mulran" ? "MulRan" : "RobotCar";
@@ -153,12 +152,11 @@ nlohmann::json check_poses_by_map_correlation(const RealScanSet& set) {
             {"mean_zncc_refined", chain.zncc}}}};
 }
 
-std::vector<datasets::PolarScan> simulate_at_poses(const RealScanSet& set,
-                                                   const datasets::RadarSimParams& params,
-                                                   uint64_t seed) {
-  const datasets::SimWorld world(set.map, set.map_info, set.world_route, params, seed);
-  const datasets::RadarSimulator simulator(world, set.sensor, params, seed);
-  std::vector<datasets::PolarScan> scans;
+std::vector<core::PolarScan> simulate_at_poses(const RealScanSet& set,
+                                               const sim::RadarSimParams& params, uint64_t seed) {
+  const sim::SimWorld world(set.map, set.map_info, set.world_route, params, seed);
+  const sim::RadarSimulator simulator(world, set.sensor, params, seed);
+  std::vector<core::PolarScan> scans;
   for (std::size_t i = 0; i < set.poses.size(); ++i)
     scans.push_back(simulator.render(static_cast<int>(i), set.poses[i], 0.25 * i, 0));
   return scans;

@@ -5,6 +5,7 @@
 #include <map>
 #include <sstream>
 
+#include "rall/base/atomic_write.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/provenance.hpp"
 
@@ -123,9 +124,9 @@ void write_reproduce_plan(const ReproducePlan& plan) {
     all += per_stage[k];
   }
   for (int k = 0; k < stages; ++k)
-    metrics::write_text_atomically(runs / ("jobs-" + std::to_string(k) + ".txt"), per_stage[k]);
-  metrics::write_text_atomically(runs / "jobs.txt", all);
-  metrics::write_text_atomically(runs / "plan.json", plan_to_json(plan).dump(2) + "\n");
+    base::write_text_atomically(runs / ("jobs-" + std::to_string(k) + ".txt"), per_stage[k]);
+  base::write_text_atomically(runs / "jobs.txt", all);
+  base::write_text_atomically(runs / "plan.json", plan_to_json(plan).dump(2) + "\n");
 }
 
 }  // namespace rall::tools

@@ -3,9 +3,10 @@
 #include <set>
 #include <stdexcept>
 
+#include "rall/base/atomic_write.hpp"
+#include "rall/base/input_error.hpp"
 #include "rall/core/model_config.hpp"
 #include "rall/datasets/named_sequences.hpp"
-#include "rall/metrics/input_error.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/provenance.hpp"
 #include "rall/tools/reproduce_plan.hpp"
@@ -78,8 +79,8 @@ class PlanBuilder {
     const fs::path source_dir = plan_.options.models / name;
     const fs::path source = source_dir / "model.safetensors";
     if (!fs::exists(source))
-      metrics::throw_input_error(source.string(), 0,
-                                 "model file missing (the plan pins the committed models)");
+      base::throw_input_error(source.string(), 0,
+                              "model file missing (the plan pins the committed models)");
     const std::string relative = "models/" + name + "/model.safetensors";
     const std::string hash = sha256_file(source);
     for (const char* file : {"training.json", "config.json", "model.safetensors"}) {
@@ -189,8 +190,8 @@ void plan_ablation(PlanBuilder& b, int l12_steps, int l3_steps) {
     config.use_patch_net = v.patch;
     const std::string config_file = std::string("configs/ablation-") + v.name + ".json";
     plan.files_to_write.push_back(config_file);
-    metrics::write_text_atomically(plan.options.runs / config_file,
-                                   core::to_json(config).dump(2) + "\n");
+    base::write_text_atomically(plan.options.runs / config_file,
+                                core::to_json(config).dump(2) + "\n");
     std::vector<std::string> args = {
         "--stage",          "l12",    "--preset", config_file,
         "--init",           identity, "--steps",  std::to_string(l12_steps),
@@ -228,8 +229,8 @@ void plan_ablation(PlanBuilder& b, int l12_steps, int l3_steps) {
         "grid-" + std::to_string(steps) + "-" + std::to_string(static_cast<int>(range));
     const std::string config_file = "configs/" + name + ".json";
     plan.files_to_write.push_back(config_file);
-    metrics::write_text_atomically(plan.options.runs / config_file,
-                                   core::to_json(config).dump(2) + "\n");
+    base::write_text_atomically(plan.options.runs / config_file,
+                                core::to_json(config).dump(2) + "\n");
     const std::string model = train(
         name, 2,
         {"--stage", "l12", "--preset", config_file, "--init", identity, "--steps",

@@ -3,7 +3,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "rall/metrics/input_error.hpp"
+#include "rall/base/atomic_write.hpp"
+#include "rall/base/input_error.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/reproduce_plan.hpp"
 
@@ -49,11 +50,11 @@ std::vector<fs::path> write_slurm_scripts(const fs::path& runs, const SlurmOptio
   const fs::path plan_file = runs / "plan.json";
   std::ifstream in(plan_file);
   if (!in)
-    metrics::throw_input_error(plan_file.string(), 0,
-                               "no plan here (run `rall reproduce plan --out RUNS` first)");
+    base::throw_input_error(plan_file.string(), 0,
+                            "no plan here (run `rall reproduce plan --out RUNS` first)");
   const nlohmann::json plan = nlohmann::json::parse(in, nullptr, false);
   if (plan.is_discarded() || !plan.contains("stages"))
-    metrics::throw_input_error(plan_file.string(), 0, "not a plan (no \"stages\")");
+    base::throw_input_error(plan_file.string(), 0, "not a plan (no \"stages\")");
   const int stages = plan.at("stages").get<int>();
   const int cpus = o.cpus_per_task > 0 ? o.cpus_per_task : plan.value("threads_per_job", 1);
   const fs::path dir = runs / "slurm";
@@ -71,13 +72,13 @@ std::vector<fs::path> write_slurm_scripts(const fs::path& runs, const SlurmOptio
     const std::size_t tasks = count_lines(runs / ("jobs-" + std::to_string(k) + ".txt"));
     if (tasks == 0) continue;
     const std::string name = "stage-" + std::to_string(k) + ".sbatch";
-    metrics::write_text_atomically(dir / name, stage_script(fs::absolute(runs), k, tasks, cpus, o));
+    base::write_text_atomically(dir / name, stage_script(fs::absolute(runs), k, tasks, cpus, o));
     written.push_back(dir / name);
     submit += "id=$(sbatch --parsable ${previous:+--dependency=afterany:$previous} " + name +
               ")\nprevious=${id%%;*}\necho \"stage " + std::to_string(k) + ": job $previous (" +
               std::to_string(tasks) + " tasks)\"\n";
   }
-  metrics::write_text_atomically(dir / "submit.sh", submit);
+  base::write_text_atomically(dir / "submit.sh", submit);
   fs::permissions(dir / "submit.sh", fs::perms::owner_exec | fs::perms::group_exec,
                   fs::perm_options::add);
   written.push_back(dir / "submit.sh");

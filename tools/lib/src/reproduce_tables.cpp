@@ -5,7 +5,8 @@
 #include <map>
 #include <set>
 
-#include "rall/metrics/input_error.hpp"
+#include "rall/base/atomic_write.hpp"
+#include "rall/base/input_error.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/box_plot.hpp"
 #include "rall/tools/json_file.hpp"
@@ -257,7 +258,7 @@ ReproduceTablesSummary reproduce_tables(const fs::path& runs, const fs::path& ou
                                         const fs::path& paper_values, bool plots) {
   const json plan = read_json_file(runs / "plan.json", "plan");
   if (!plan.contains("jobs"))
-    metrics::throw_input_error((runs / "plan.json").string(), 0, "not a plan (no \"jobs\")");
+    base::throw_input_error((runs / "plan.json").string(), 0, "not a plan (no \"jobs\")");
   const json paper =
       paper_values.empty() ? json(nullptr) : read_json_file(paper_values, "paper values");
   const std::vector<JobStatus> jobs = job_statuses(runs, plan);
@@ -278,13 +279,13 @@ ReproduceTablesSummary reproduce_tables(const fs::path& runs, const fs::path& ou
   write_tracking_tables(runs, out, jobs, track_runs, paper, summary, plots);
   write_offsets(runs, out, jobs, paper, summary, plots);
   write_ablation(runs, out, jobs, paper, summary);
-  metrics::write_text_atomically(out / "missing_runs.json",
-                                 json{{"profile", plan.value("profile", "")},
-                                      {"planned", summary.planned},
-                                      {"finished", summary.finished},
-                                      {"missing", missing}}
-                                         .dump(2) +
-                                     "\n");
+  base::write_text_atomically(out / "missing_runs.json",
+                              json{{"profile", plan.value("profile", "")},
+                                   {"planned", summary.planned},
+                                   {"finished", summary.finished},
+                                   {"missing", missing}}
+                                      .dump(2) +
+                                  "\n");
   return summary;
 }
 

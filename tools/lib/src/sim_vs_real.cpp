@@ -5,8 +5,8 @@
 #include "rall/core/map_crop.hpp"
 #include "rall/datasets/polar_to_cartesian.hpp"
 #include "rall/datasets/radar_realism_stats.hpp"
-#include "rall/datasets/radar_simulator.hpp"
 #include "rall/datasets/radar_texture_stats.hpp"
+#include "rall/sim/radar_simulator.hpp"
 #include "rall/tools/real_samples.hpp"
 
 namespace rall::tools {
@@ -18,7 +18,7 @@ constexpr int kPicturePx = 400;
 constexpr double kPictureResM = 0.3;
 constexpr double kPictureGain = 2.0;
 
-cv::Mat view(const datasets::PolarScan& scan, double gain) {
+cv::Mat view(const core::PolarScan& scan, double gain) {
   datasets::CartesianGrid grid;
   grid.size_px = kPicturePx;
   grid.res_m = kPictureResM;
@@ -34,7 +34,7 @@ cv::Mat labelled(cv::Mat tile, const std::string& text) {
 }
 
 struct Side {
-  std::vector<datasets::PolarScan> scans;
+  std::vector<core::PolarScan> scans;
   std::vector<datasets::MapReference> refs;
 };
 
@@ -86,7 +86,7 @@ Block build_block(const RealScanSet& set, const SimVsRealOptions& options) {
   for (std::size_t i = 0; i < set.scans.size(); ++i) {
     const core::Pose2& pose = set.poses[i];
     const datasets::MapReference ref{occupied, set.map_info, pose};
-    b.naive.scans.push_back(datasets::render_map_as_radar(set.map, set.map_info, set.sensor, pose));
+    b.naive.scans.push_back(sim::render_map_as_radar(set.map, set.map_info, set.sensor, pose));
     b.real.refs.push_back(ref);
     b.sim.refs.push_back(ref);
     b.naive.refs.push_back(ref);
@@ -111,12 +111,12 @@ SimVsRealResult compare_sim_with_real(const SimVsRealOptions& options) {
   SimVsRealResult result;
   result.report["realism"]["thresholds"] = datasets::to_json(realism_thresholds);
   result.report["thresholds"] = datasets::to_json(thresholds);
-  result.report["sim_params"] = datasets::to_json(options.params);
+  result.report["sim_params"] = sim::to_json(options.params);
   result.report["sim_seed"] = options.seed;
   result.report["window"] = {{"min_range_m", datasets::TextureWindow{}.min_range_m},
                              {"occupied_radius_m", kOccupiedRadiusM}};
   std::vector<cv::Mat> rows;
-  std::vector<datasets::PolarScan> mulran_real, oxford_real;
+  std::vector<core::PolarScan> mulran_real, oxford_real;
   std::vector<datasets::MapReference> oxford_refs;
   cv::Mat oxford_map;
   for (const RealScanSet& set :
@@ -143,8 +143,8 @@ SimVsRealResult compare_sim_with_real(const SimVsRealOptions& options) {
   }
   {  // How far apart real radar is from real radar: the scale the thresholds were set on.
     const datasets::TextureWindow window;
-    const std::vector<datasets::PolarScan> first(oxford_real.begin(), oxford_real.begin() + 5);
-    const std::vector<datasets::PolarScan> rest(oxford_real.begin() + 5, oxford_real.end());
+    const std::vector<core::PolarScan> first(oxford_real.begin(), oxford_real.begin() + 5);
+    const std::vector<core::PolarScan> rest(oxford_real.begin() + 5, oxford_real.end());
     result.report["real_vs_real"]["oxford_first5_vs_rest"] = datasets::to_json(
         datasets::compare_texture(datasets::compute_texture_stats(first, window),
                                   datasets::compute_texture_stats(rest, window), thresholds));

@@ -6,6 +6,7 @@
 #include <string_view>
 #include <utility>
 
+#include "rall/base/atomic_write.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 
 namespace rall::tools {
@@ -256,9 +257,9 @@ std::string render_booktabs(const TableDocument& doc) {
 void write_table_files(const std::filesystem::path& dir, const std::string& stem, const json& data,
                        const TableDocument& doc) {
   std::filesystem::create_directories(dir);
-  metrics::write_text_atomically(dir / (stem + ".json"), data.dump(2) + "\n");
-  metrics::write_text_atomically(dir / (stem + ".md"), render_markdown(doc));
-  metrics::write_text_atomically(dir / (stem + ".tex"), render_booktabs(doc));
+  base::write_text_atomically(dir / (stem + ".json"), data.dump(2) + "\n");
+  base::write_text_atomically(dir / (stem + ".md"), render_markdown(doc));
+  base::write_text_atomically(dir / (stem + ".tex"), render_booktabs(doc));
 }
 
 std::string simulated_radar_banner(const std::string& radar_source) {

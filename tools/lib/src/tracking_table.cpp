@@ -10,7 +10,7 @@
 #include <sstream>
 #include <utility>
 
-#include "rall/metrics/input_error.hpp"
+#include "rall/base/input_error.hpp"
 #include "rall/tools/json_file.hpp"
 #include "rall/tools/provenance.hpp"
 
@@ -60,6 +60,14 @@ std::optional<std::string> tracking_column(const std::string& filter,
   if (filter == "kf" && training == "l12") return kRallColumn;
   if (filter == "kf" && training == "l12_l3") return kRallL3Column;
   return std::nullopt;
+}
+
+std::string method_label(const std::string& filter, const std::string& measurement,
+                         const std::string& training) {
+  const auto known = training.empty() ? std::nullopt : std::optional<std::string>(training);
+  if (auto column = tracking_column(filter, measurement, known)) return *column;
+  if (measurement == "mad") return "MAD-MCL";
+  return filter == "mcl" ? kMclColumn : kRallColumn;
 }
 
 std::optional<std::string> paper_sequence_name(const std::string& sequence) {
@@ -140,7 +148,7 @@ class Report {
   }
 
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    metrics::throw_input_error(file_, 0, "key '" + key + "' " + what);
+    base::throw_input_error(file_, 0, "key '" + key + "' " + what);
   }
 
  private:
@@ -155,13 +163,13 @@ class Report {
 
   static json parse(const fs::path& path) {
     std::ifstream in(path);
-    if (!in) metrics::throw_input_error(path.string(), 0, "cannot be read");
+    if (!in) base::throw_input_error(path.string(), 0, "cannot be read");
     try {
       json root = json::parse(in);
-      if (!root.is_object()) metrics::throw_input_error(path.string(), 0, "not a JSON object");
+      if (!root.is_object()) base::throw_input_error(path.string(), 0, "not a JSON object");
       return root;
     } catch (const json::parse_error& e) {
-      metrics::throw_input_error(path.string(), 0, std::string("not valid JSON: ") + e.what());
+      base::throw_input_error(path.string(), 0, std::string("not valid JSON: ") + e.what());
     }
   }
 
@@ -246,7 +254,7 @@ std::optional<Run> read_run(const fs::path& folder) {
 
 std::vector<fs::path> run_folders(const fs::path& runs_dir) {
   if (!fs::is_directory(runs_dir)) {
-    metrics::throw_input_error(runs_dir.string(), 0, "not a folder of runs");
+    base::throw_input_error(runs_dir.string(), 0, "not a folder of runs");
   }
   std::vector<fs::path> folders;
   for (const auto& entry : fs::directory_iterator(runs_dir)) {
@@ -262,9 +270,9 @@ class TableBuilder {
   void add(const fs::path& folder, Run run) {
     const auto [owner, inserted] = owners_.emplace(std::pair(run.sequence, run.column), folder);
     if (!inserted) {
-      throw metrics::InputError(owner->second.string() + " and " + folder.string() + " are both " +
-                                run.sequence + " / " + run.column +
-                                "; keep one of them in the runs folder");
+      throw base::InputError(owner->second.string() + " and " + folder.string() + " are both " +
+                             run.sequence + " / " + run.column +
+                             "; keep one of them in the runs folder");
     }
     const fs::path report = folder / "report.json";
     inputs_.push_back({{"path", report.string()}, {"sha256", sha256_file(report)}});
@@ -317,8 +325,8 @@ json build_tracking_table(const fs::path& runs_dir) {
     if (auto run = read_run(folder)) builder.add(folder, std::move(*run));
   }
   if (builder.empty()) {
-    metrics::throw_input_error(runs_dir.string(), 0,
-                               "no run folder in it holds a report.json of a method the table has");
+    base::throw_input_error(runs_dir.string(), 0,
+                            "no run folder in it holds a report.json of a method the table has");
   }
   return builder.finish();
 }

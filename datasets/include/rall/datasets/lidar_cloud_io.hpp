@@ -37,7 +37,7 @@ enum class LidarFormat { kRobotCarVelodyne, kMulRanOuster };
 LidarFormat parse_lidar_format(const std::string& name);
 std::string lidar_format_name(LidarFormat format);
 
-// Both readers throw metrics::InputError naming the file when it is missing or unreadable,
+// Both readers throw base::InputError naming the file when it is missing or unreadable,
 // empty, or its size is not a whole number of 16-byte points. A point with any non-finite
 // value (NaN, inf: the "no return" marker of some converters) is skipped and counted in
 // dropped_non_finite rather than rejecting the sweep; a file whose points are all non-finite
@@ -56,7 +56,7 @@ struct LidarCloudFile {
 };
 
 // The <timestamp>.bin files of a folder in time order (other files are ignored). Throws
-// metrics::InputError naming the folder when it is missing or holds none, or naming a .bin
+// base::InputError naming the folder when it is missing or holds none, or naming a .bin
 // whose name is not an integer timestamp.
 std::vector<LidarCloudFile> list_lidar_clouds(const std::filesystem::path& folder);
 

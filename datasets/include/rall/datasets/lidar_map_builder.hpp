@@ -100,7 +100,7 @@ struct StampedPoses {
 
 // "timestamp x y theta" per line (integer timestamp, metres, radians; blank and '#' lines
 // skipped). None of the metrics readers fits: their rall format has no timestamp and tum reads
-// it as a double, which cannot hold a ns stamp exactly. Throws metrics::InputError naming file
+// it as a double, which cannot hold a ns stamp exactly. Throws base::InputError naming file
 // and line on a malformed line or a timestamp that does not increase, and on an empty file.
 StampedPoses read_stamped_poses(const std::filesystem::path& path);
 

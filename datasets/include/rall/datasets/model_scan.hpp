@@ -22,7 +22,7 @@ class ModelScanImages {
   // CV_32F, config.image_px square, [0, 1]. Not thread-safe (one per thread).
   cv::Mat operator()(const Sequence& sequence, std::size_t frame);
   // A polar scan already read (so a tracker reads each frame once for odometry and model).
-  cv::Mat operator()(const PolarScan& scan);
+  cv::Mat operator()(const core::PolarScan& scan);
   // A training sample's scan: frame `frame` with the augmentation drawn from `key`
   // (rall/datasets/scan_augmentation.hpp), then the model's filter. sim_params needs a
   // simulated sequence (std::invalid_argument otherwise).

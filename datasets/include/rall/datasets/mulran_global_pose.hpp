@@ -19,7 +19,7 @@ struct MulRanGlobalPoses {
   std::vector<core::Pose2> poses;  // planar: x, y relative to origin_utm, theta = atan2(r21, r11)
 };
 
-// origin_utm defaults to the first pose's position. Throws metrics::InputError naming the file
+// origin_utm defaults to the first pose's position. Throws base::InputError naming the file
 // and line on a line without 13 numeric fields or with decreasing timestamps, and on an empty
 // file.
 MulRanGlobalPoses read_mulran_global_pose(const std::filesystem::path& csv,

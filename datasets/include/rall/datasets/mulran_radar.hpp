@@ -9,24 +9,24 @@
 //     400 lines are one sweep, and the file is named by its LAST azimuth's timestamp.
 #include <filesystem>
 
-#include "rall/datasets/radar_scan.hpp"
+#include "rall/core/radar/polar_scan.hpp"
 
 namespace rall::datasets {
 
 // stamp_ns is the file name's timestamp (0 when the name is not an integer); no per-azimuth
-// stamps. Throws metrics::InputError naming the file when it is not a complete 8-bit gray PNG
+// stamps. Throws base::InputError naming the file when it is not a complete 8-bit gray PNG
 // of sensor.bins rows x sensor.azimuths columns.
-PolarScan read_mulran_polar_png(const std::filesystem::path& png,
-                                const RadarSensor& sensor = cir204h());
+core::PolarScan read_mulran_polar_png(const std::filesystem::path& png,
+                                      const core::RadarSensor& sensor = core::cir204h());
 
 // Writes scan.intensities transposed (bins x azimuths), atomically. Azimuths are not stored.
-void write_mulran_polar_png(const std::filesystem::path& png, const PolarScan& scan);
+void write_mulran_polar_png(const std::filesystem::path& png, const core::PolarScan& scan);
 
-// Azimuths from the encoder column. Throws metrics::InputError naming the file and line when a
+// Azimuths from the encoder column. Throws base::InputError naming the file and line when a
 // line lacks fields, a value does not parse, an intensity is outside 0..255, azimuth_deg and
 // the encoder disagree by more than half a tick, timestamps decrease, or the file does not hold
 // exactly sensor.azimuths lines.
-PolarScan read_mulran_ray_csv(const std::filesystem::path& csv,
-                              const RadarSensor& sensor = cir204h());
+core::PolarScan read_mulran_ray_csv(const std::filesystem::path& csv,
+                                    const core::RadarSensor& sensor = core::cir204h());
 
 }  // namespace rall::datasets

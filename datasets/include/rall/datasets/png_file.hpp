@@ -1,5 +1,5 @@
 #pragma once
-// PNG files read strictly and written atomically.
+// PNG files read strictly (core/png_write.hpp writes them).
 //
 // read_png checks the structure before decoding: the 8-byte signature, IHDR first, and every
 // chunk inside the file up to IEND. A truncated download therefore fails with a message that
@@ -17,7 +17,7 @@ struct PngHeader {
   int color_type = 0;  // 0 gray, 2 RGB, 3 palette, 4 gray + alpha, 6 RGBA
 };
 
-// The IHDR fields, read without decoding the image. Throws metrics::InputError naming the file.
+// The IHDR fields, read without decoding the image. Throws base::InputError naming the file.
 PngHeader read_png_header(const std::filesystem::path& path);
 
 // kLibdeflate inflates 8-bit grayscale images with libdeflate and unfilters them here (about a
@@ -25,11 +25,8 @@ PngHeader read_png_header(const std::filesystem::path& path);
 // kOpenCv is the reference: cv::imdecode for every image.
 enum class PngDecoder { kLibdeflate, kOpenCv };
 
-// The decoded image as stored (cv::IMREAD_UNCHANGED). Throws metrics::InputError naming the
+// The decoded image as stored (cv::IMREAD_UNCHANGED). Throws base::InputError naming the
 // file when it is missing, not a PNG, truncated or undecodable.
 cv::Mat read_png(const std::filesystem::path& path, PngDecoder decoder = PngDecoder::kLibdeflate);
-
-// Encodes `image` as PNG and writes it to <path>.tmp, then renames it over `path`.
-void write_png_atomically(const std::filesystem::path& path, const cv::Mat& image);
 
 }  // namespace rall::datasets

@@ -21,7 +21,7 @@
 #include <opencv2/core.hpp>
 
 #include "rall/core/map_crop.hpp"
-#include "rall/datasets/radar_scan.hpp"
+#include "rall/core/radar/polar_scan.hpp"
 
 namespace rall::datasets {
 
@@ -45,7 +45,7 @@ class PolarToCartesian {
   // CV_8UC1, grid.size_px square. Throws std::invalid_argument on an empty or non-8-bit scan,
   // azimuths that do not match the rows, lie outside [0, 2 pi) or go back, or a
   // non-positive range resolution.
-  cv::Mat convert(const PolarScan& scan);
+  cv::Mat convert(const core::PolarScan& scan);
 
   const CartesianGrid& grid() const { return grid_; }
 
@@ -59,7 +59,7 @@ class PolarToCartesian {
     std::vector<int32_t> by_angle;   // pixels inside the range, by increasing angle
   };
 
-  void build_geometry(const PolarScan& scan);
+  void build_geometry(const core::PolarScan& scan);
   void build_tables(const std::vector<double>& azimuths_rad);
 
   CartesianGrid grid_;
@@ -70,6 +70,6 @@ class PolarToCartesian {
 };
 
 // One-off conversion (builds the lookup each call; use PolarToCartesian for streams).
-cv::Mat polar_to_cartesian(const PolarScan& scan, const CartesianGrid& grid);
+cv::Mat polar_to_cartesian(const core::PolarScan& scan, const CartesianGrid& grid);
 
 }  // namespace rall::datasets

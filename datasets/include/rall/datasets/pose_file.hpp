@@ -11,7 +11,7 @@ namespace rall::datasets {
 // Planar poses as the metrics module's SE(3) trajectory (no stamps).
 metrics::Trajectory to_trajectory(const std::vector<core::Pose2>& poses);
 
-// Throws metrics::InputError naming the file and line on a malformed or non-finite line.
+// Throws base::InputError naming the file and line on a malformed or non-finite line.
 std::vector<core::Pose2> read_pose2_file(const std::filesystem::path& path);
 // Atomically, with the precision metrics::write_trajectory uses.
 void write_pose2_file(const std::filesystem::path& path, const std::vector<core::Pose2>& poses);

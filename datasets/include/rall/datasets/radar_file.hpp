@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <string>
 
-#include "rall/datasets/radar_scan.hpp"
+#include "rall/core/radar/polar_scan.hpp"
 
 namespace rall::datasets {
 
@@ -14,14 +14,14 @@ RadarFormat parse_radar_format(const std::string& name);
 std::string radar_format_name(RadarFormat format);
 
 // A .csv file is a MulRan ray file; a PNG 11 + 3768 px wide is a RobotCar scan; a PNG 400 px
-// wide and 3360 px high is a MulRan polar image. Throws metrics::InputError naming the file
+// wide and 3360 px high is a MulRan polar image. Throws base::InputError naming the file
 // and its size otherwise.
 RadarFormat detect_radar_format(const std::filesystem::path& path);
 
-// cts350x() for RobotCar, cir204h() for both MulRan formats.
-RadarSensor default_sensor(RadarFormat format);
+// core::cts350x() for RobotCar, core::cir204h() for both MulRan formats.
+core::RadarSensor default_sensor(RadarFormat format);
 
-PolarScan read_radar_scan(const std::filesystem::path& path, RadarFormat format,
-                          const RadarSensor& sensor);
+core::PolarScan read_radar_scan(const std::filesystem::path& path, RadarFormat format,
+                                const core::RadarSensor& sensor);
 
 }  // namespace rall::datasets

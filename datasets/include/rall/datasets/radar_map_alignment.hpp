@@ -8,7 +8,7 @@
 
 #include "rall/core/map_info.hpp"
 #include "rall/core/pose2.hpp"
-#include "rall/datasets/radar_scan.hpp"
+#include "rall/core/radar/polar_scan.hpp"
 
 namespace rall::datasets {
 
@@ -31,7 +31,7 @@ struct AlignmentResult {
 
 // Zero-mean normalised cross-correlation of the scan (above its floor, blurred) with the map
 // crop (blurred) over the search grid; returns the best.
-AlignmentResult align_scan_to_map(const PolarScan& scan, const cv::Mat& map,
+AlignmentResult align_scan_to_map(const core::PolarScan& scan, const cv::Mat& map,
                                   const core::MapInfo& info, const core::Pose2& start,
                                   const AlignmentSearch& search = {});
 
@@ -40,14 +40,14 @@ AlignmentResult align_scan_to_map(const PolarScan& scan, const cv::Mat& map,
 // to it) that maximises the mean correlation over all scans, on the search grid and then on a
 // grid of a quarter of its steps around the best. pose is chain[0] moved; zncc the mean.
 // Throws std::invalid_argument on an empty chain or a size mismatch.
-AlignmentResult align_chain_to_map(const std::vector<PolarScan>& scans, const cv::Mat& map,
+AlignmentResult align_chain_to_map(const std::vector<core::PolarScan>& scans, const cv::Mat& map,
                                    const core::MapInfo& info, const std::vector<core::Pose2>& chain,
                                    const AlignmentSearch& search = {});
 // The chain moved by the offset d of chain[0], as align_chain_to_map applies it.
 std::vector<core::Pose2> move_chain(const std::vector<core::Pose2>& chain, const core::Pose2& d);
 
 // The blurred cartesian images the search correlates, for pictures and tests.
-cv::Mat alignment_scan_image(const PolarScan& scan, const AlignmentSearch& search);
+cv::Mat alignment_scan_image(const core::PolarScan& scan, const AlignmentSearch& search);
 cv::Mat alignment_map_image(const cv::Mat& map, const core::MapInfo& info, const core::Pose2& pose,
                             const AlignmentSearch& search);
 double zncc(const cv::Mat& a, const cv::Mat& b);

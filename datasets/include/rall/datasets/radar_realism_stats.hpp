@@ -22,7 +22,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "rall/datasets/radar_scan.hpp"
+#include "rall/core/radar/polar_scan.hpp"
 #include "rall/datasets/radar_texture_stats.hpp"
 
 namespace rall::datasets {
@@ -39,8 +39,8 @@ struct RadarRealismStats {
 
 // Pools the scans (means over scans). `maps` may be empty (no map_zncc_by_range) or hold one
 // reference per scan; only its info and pose are used, with `map` the undilated map.
-RadarRealismStats compute_realism_stats(const std::vector<PolarScan>& scans, const cv::Mat& map,
-                                        const std::vector<MapReference>& maps);
+RadarRealismStats compute_realism_stats(const std::vector<core::PolarScan>& scans,
+                                        const cv::Mat& map, const std::vector<MapReference>& maps);
 
 // The largest real-against-real difference (Oxford scans 0-4 against 5-10 with their map;
 // Oxford against MulRan without) rounded up: continuity 0.089, spectrum 0.049, map ZNCC 0.070,

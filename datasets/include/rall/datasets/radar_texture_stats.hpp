@@ -24,7 +24,7 @@
 
 #include "rall/core/map_info.hpp"
 #include "rall/core/pose2.hpp"
-#include "rall/datasets/radar_scan.hpp"
+#include "rall/core/radar/polar_scan.hpp"
 
 namespace rall::datasets {
 
@@ -58,7 +58,7 @@ cv::Mat dilate_occupied(const cv::Mat& map, double res_m, double radius_m);
 
 // Pools several scans of one sensor (e.g. the eleven real Oxford scans). Throws
 // std::invalid_argument on an empty list or when the window holds no bins.
-RadarTextureStats compute_texture_stats(const std::vector<PolarScan>& scans,
+RadarTextureStats compute_texture_stats(const std::vector<core::PolarScan>& scans,
                                         const TextureWindow& window,
                                         const std::vector<MapReference>& maps = {});
 

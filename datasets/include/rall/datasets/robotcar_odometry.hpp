@@ -22,7 +22,7 @@ struct RobotCarOdometryRow {
   double x = 0.0, y = 0.0, yaw = 0.0;  // dataset frame (y right)
 };
 
-// Throws metrics::InputError naming the file and line on a missing column, a row with the
+// Throws base::InputError naming the file and line on a missing column, a row with the
 // wrong number of fields or an unparsable number.
 std::vector<RobotCarOdometryRow> read_robotcar_radar_odometry(const std::filesystem::path& csv);
 

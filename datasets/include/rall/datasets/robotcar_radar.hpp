@@ -13,23 +13,23 @@
 #include <filesystem>
 #include <vector>
 
-#include "rall/datasets/radar_scan.hpp"
+#include "rall/core/radar/polar_scan.hpp"
 
 namespace rall::datasets {
 
 constexpr int kRobotCarMetaBytes = 11;
 
-// Throws metrics::InputError naming the file when it is not a complete 8-bit gray PNG, its
+// Throws base::InputError naming the file when it is not a complete 8-bit gray PNG, its
 // size is not sensor.azimuths x (11 + sensor.bins), an encoder count is >= encoder_size, or
 // the azimuth timestamps decrease.
-PolarScan read_robotcar_scan(const std::filesystem::path& png,
-                             const RadarSensor& sensor = cts350x());
+core::PolarScan read_robotcar_scan(const std::filesystem::path& png,
+                                   const core::RadarSensor& sensor = core::cts350x());
 
 // Writes a scan in the same layout, atomically: per row the azimuth's timestamp (us; from
 // azimuth_stamps_ns, or stamp_ns for every row when there are none), its encoder count
 // (round(azimuth / 2 pi * encoder_size)), 255 or 0 from `valid` (255 when empty), then the bins.
 // Throws std::invalid_argument when the per-row vectors do not match the rows.
-void write_robotcar_scan(const std::filesystem::path& png, const PolarScan& scan,
+void write_robotcar_scan(const std::filesystem::path& png, const core::PolarScan& scan,
                          int encoder_size = 5600);
 
 struct RobotCarStamp {
@@ -45,7 +45,7 @@ struct RobotCarScanFile {
   std::filesystem::path path;
 };
 
-// The <timestamp_us>.png files of a radar folder, in time order. Throws metrics::InputError
+// The <timestamp_us>.png files of a radar folder, in time order. Throws base::InputError
 // naming the folder when it is missing or holds no scan, or naming a .png whose name is not
 // a timestamp.
 std::vector<RobotCarScanFile> list_robotcar_scans(const std::filesystem::path& folder);

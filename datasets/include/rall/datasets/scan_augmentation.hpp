@@ -11,8 +11,8 @@
 #include <cstdint>
 #include <string>
 
-#include "rall/datasets/radar_scan.hpp"
-#include "rall/datasets/sim_params.hpp"
+#include "rall/core/radar/polar_scan.hpp"
+#include "rall/sim/sim_params.hpp"
 
 namespace rall::datasets {
 
@@ -45,7 +45,8 @@ struct ArtefactRanges {
   double ring_prob = 0.5;  // bins within U(1, 3) m at U(60, 100)
 };
 
-PolarScan augment_artefacts(const PolarScan& scan, uint64_t key, const ArtefactRanges& ranges = {});
+core::PolarScan augment_artefacts(const core::PolarScan& scan, uint64_t key,
+                                  const ArtefactRanges& ranges = {});
 
 // Multiplicative (x) or additive (+) spans around the sequence's tuned parameters, uniform per
 // sample. They cover the realism gaps seen on the real scans: walls speckled into dots (facet
@@ -66,7 +67,7 @@ struct RandomizedSimRanges {
   double noise_floor_db = 3.0;                        // + U(-a, a)
 };
 
-RadarSimParams randomize_sim_params(const RadarSimParams& base, uint64_t key,
-                                    const RandomizedSimRanges& ranges = {});
+sim::RadarSimParams randomize_sim_params(const sim::RadarSimParams& base, uint64_t key,
+                                         const RandomizedSimRanges& ranges = {});
 
 }  // namespace rall::datasets

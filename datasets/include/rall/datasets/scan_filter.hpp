@@ -2,7 +2,7 @@
 // The model's input transform of a polar scan (core::ScanFilterConfig), applied the same way to
 // real and simulated radar, in training and at inference.
 #include "rall/core/model_config.hpp"
-#include "rall/datasets/radar_scan.hpp"
+#include "rall/core/radar/polar_scan.hpp"
 
 namespace rall::datasets {
 
@@ -12,7 +12,7 @@ namespace rall::datasets {
 // sample_spacing_m > 0: each kept bin is widened along range to that many metres (its value the
 // maximum over the kept bins it overlaps), so that a cartesian image sampled at that spacing
 // cannot step over a lone kept bin.
-PolarScan apply_scan_filter(const PolarScan& scan, const core::ScanFilterConfig& filter,
-                            double sample_spacing_m = 0.0);
+core::PolarScan apply_scan_filter(const core::PolarScan& scan, const core::ScanFilterConfig& filter,
+                                  double sample_spacing_m = 0.0);
 
 }  // namespace rall::datasets

@@ -31,9 +31,14 @@
 
 #include "rall/core/map_info.hpp"
 #include "rall/core/pose2.hpp"
+#include "rall/core/radar/polar_scan.hpp"
 #include "rall/datasets/polar_to_cartesian.hpp"
-#include "rall/datasets/radar_scan.hpp"
-#include "rall/datasets/sim_params.hpp"
+#include "rall/sim/sim_params.hpp"
+
+namespace rall::sim {
+class RadarSimulator;
+class SimWorld;
+}  // namespace rall::sim
 
 namespace rall::datasets {
 
@@ -61,7 +66,7 @@ struct SequenceDescription {
 };
 
 // The release's files of one paper sequence (release_catalog.hpp), e.g. "Oxford-02", with an
-// optional folder of its pre-rendered cartesian images. Throws metrics::InputError naming a
+// optional folder of its pre-rendered cartesian images. Throws base::InputError naming a
 // missing file, std::invalid_argument on an unknown name.
 SequenceDescription describe_release_sequence(const std::filesystem::path& release_root,
                                               const std::string& paper_name,
@@ -69,20 +74,20 @@ SequenceDescription describe_release_sequence(const std::filesystem::path& relea
                                               const std::string& radar_dir = "");
 
 // A description of a real download in its layout's own file names (gt/radar_odometry.csv or
-// global_pose.csv, every scan listed), counting its frames. Throws metrics::InputError naming
+// global_pose.csv, every scan listed), counting its frames. Throws base::InputError naming
 // what is missing.
 SequenceDescription describe_real_sequence(const std::filesystem::path& data_dir,
                                            const std::string& layout, const std::string& map_json,
                                            const std::string& name);
 
 nlohmann::json to_json(const SequenceDescription& d);
-// Throws metrics::InputError naming `source` and the key on an unknown or missing key, a wrong
+// Throws base::InputError naming `source` and the key on an unknown or missing key, a wrong
 // type or a value outside its set.
 SequenceDescription sequence_description_from_json(const nlohmann::json& j,
                                                    const std::string& source);
 SequenceDescription read_sequence_json(const std::filesystem::path& path);
 void write_sequence_json(const std::filesystem::path& path, const SequenceDescription& d);
-RadarSensor sensor_of(const SequenceDescription& d);
+core::RadarSensor sensor_of(const SequenceDescription& d);
 
 struct SequenceFrame {
   int64_t stamp_ns = 0;
@@ -90,14 +95,11 @@ struct SequenceFrame {
   core::Pose2 gt;                    // map frame
 };
 
-class RadarSimulator;
-class SimWorld;
-
 // A sequence folder opened through its sequence.json. Frames are num_frames from first_frame
 // of the layout's scan list.
 class Sequence {
  public:
-  // Throws metrics::InputError naming the file on a missing or malformed sequence.json, GT,
+  // Throws base::InputError naming the file on a missing or malformed sequence.json, GT,
   // odometry or radar listing, or on fewer frames than the description claims.
   static Sequence open(const std::filesystem::path& dir);
   ~Sequence();
@@ -114,15 +116,15 @@ class Sequence {
   std::filesystem::path map_json() const;
   // Reads frame i's radar file; for simulated data whose file is missing, renders it (the same
   // bytes as when the sequence was written).
-  PolarScan scan(std::size_t i) const;
+  core::PolarScan scan(std::size_t i) const;
   // Simulated sequences only: frame i rendered afresh with other simulator parameters on the
   // sequence's own world and seed (training's domain randomization). Throws
   // std::invalid_argument for real data.
-  PolarScan scan_rendered_with(std::size_t i, const RadarSimParams& params) const;
+  core::PolarScan scan_rendered_with(std::size_t i, const sim::RadarSimParams& params) const;
   bool is_simulated() const {
     return description_.radar_source == "simulated" && description_.sim_params.has_value();
   }
-  const RadarSimParams& sim_params() const;
+  const sim::RadarSimParams& sim_params() const;
   // Frame i as a cartesian image: the release layout's own pre-rendered PNG (which must be
   // grid.size_px square), otherwise scan(i) converted on `grid`.
   cv::Mat cartesian(std::size_t i, const CartesianGrid& grid) const;
@@ -138,7 +140,7 @@ class Sequence {
   std::vector<core::Pose2> odometry_;
   struct OnDemand;
   void prepare_on_demand() const;
-  PolarScan render_on_demand(std::size_t i, const RadarSimParams* params) const;
+  core::PolarScan render_on_demand(std::size_t i, const sim::RadarSimParams* params) const;
   mutable std::unique_ptr<OnDemand> on_demand_;
 };
 

@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "rall/core/pose2.hpp"
-#include "rall/datasets/radar_simulator.hpp"
-#include "rall/datasets/sim_params.hpp"
+#include "rall/sim/radar_simulator.hpp"
+#include "rall/sim/sim_params.hpp"
 
 namespace rall::datasets {
 
@@ -25,14 +25,15 @@ inline constexpr int64_t kSimEpochNs = 1'600'000'000'000'000'000;
 // A UTM-sized origin for simulated MulRan GT, so readers exercise the double-precision path.
 inline constexpr double kSimUtmEasting = 353000.0, kSimUtmNorthing = 4026000.0;
 
-// The vegetation mask of a simulated world (empty path: none). Throws metrics::InputError naming
+// The vegetation mask of a simulated world (empty path: none). Throws base::InputError naming
 // the file when it is not 8-bit gray of the map's size.
 cv::Mat load_vegetation_mask(const std::filesystem::path& png, const cv::Mat& map);
 
 // Frame route_frame as the layout's reader returns it from the written file (a MulRan polar
 // PNG stores no azimuths or per-azimuth stamps, so those come back uniform and empty).
-PolarScan render_as_written(const RadarSimulator& simulator, int route_frame,
-                            const core::Pose2& pose, double period_s, const std::string& layout);
+core::PolarScan render_as_written(const sim::RadarSimulator& simulator, int route_frame,
+                                  const core::Pose2& pose, double period_s,
+                                  const std::string& layout);
 
 struct SimulationRequest {
   std::string name;
@@ -43,11 +44,11 @@ struct SimulationRequest {
   std::filesystem::path vegetation_png;
   std::vector<core::Pose2> route;     // its poses
   std::vector<core::Pose2> odometry;  // release steps along the route (may be empty)
-  RadarSensor sensor;
+  core::RadarSensor sensor;
   std::string layout = "robotcar";  // robotcar | mulran
   int first = 0, end = 0;           // route frames [first, end)
   uint64_t seed = 1;
-  RadarSimParams params;
+  sim::RadarSimParams params;
   int threads = 2;
   // false: write the description, GT and odometry only; frames are then rendered on demand
   // when read (Sequence::scan), the same bytes as written ones.

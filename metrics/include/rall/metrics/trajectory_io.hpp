@@ -49,6 +49,5 @@ Trajectory integrate_odometry(const Pose3& start, const std::vector<OdometryStep
 void write_trajectory(const std::filesystem::path& path, const Trajectory& trajectory,
                       TrajectoryFormat format);
 void write_covariances(const std::filesystem::path& path, const std::vector<Cov3>& covariances);
-void write_text_atomically(const std::filesystem::path& path, const std::string& content);
 
 }  // namespace rall::metrics

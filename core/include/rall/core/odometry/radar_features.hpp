@@ -4,20 +4,10 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <opencv2/core.hpp>
+
+#include "rall/core/radar/polar_scan.hpp"
 
 namespace rall::core {
-
-// A polar sweep without depending on datasets/ (datasets::PolarScan has these fields).
-// Row i is azimuth i, in the order the sensor swept them; column j is range bin j, centred at
-// (j + 0.5) * range_res_m. azimuths_rad[i] is measured from body forward, clockwise seen from
-// above unless azimuth_ccw.
-struct RadarSweepView {
-  const cv::Mat* intensities = nullptr;  // CV_8UC1
-  const std::vector<double>* azimuths_rad = nullptr;
-  double range_res_m = 0.0;
-  bool azimuth_ccw = false;
-};
 
 struct RadarFeatureParams {
   // At most this many peaks per azimuth, strongest first.
@@ -45,7 +35,6 @@ struct RadarFeatures {
 };
 
 // Throws std::invalid_argument when the sweep is not CV_8UC1 or the azimuths do not match it.
-RadarFeatures extract_radar_features(const RadarSweepView& sweep,
-                                     const RadarFeatureParams& params = {});
+RadarFeatures extract_radar_features(const PolarScan& sweep, const RadarFeatureParams& params = {});
 
 }  // namespace rall::core

@@ -85,7 +85,7 @@ class RadarOdometry {
 
   // Consecutive sweeps of one sensor (the constant-velocity prediction and the de-skewing
   // assume no sweep is skipped).
-  OdometryStep process(const RadarSweepView& sweep);
+  OdometryStep process(const PolarScan& sweep);
   // The latest sweep's pose in the first sweep's body frame.
   Pose2 pose() const;
   int frames() const;

@@ -13,10 +13,10 @@
 #include <optional>
 #include <vector>
 
-#include "rall/core/filter/particle_filter.hpp"
 #include "rall/core/inference_options.hpp"
 #include "rall/core/model_config.hpp"
 #include "rall/core/pose2.hpp"
+#include "rall/core/tracking/offset_volume.hpp"
 
 namespace rall::core {
 

@@ -19,15 +19,25 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "rall/core/filter/kalman_tracker.hpp"
 #include "rall/core/filter/particle_filter.hpp"
-#include "rall/core/tracking/kalman_tracker.hpp"
 #include "rall/core/tracking/measurement_model.hpp"
 #include "rall/core/tracking/offset_search.hpp"
 
 namespace rall::core {
 
+// The filter a tracker runs; the names are those of the CLI and the reports.
+enum class TrackingFilter {
+  kKalman,        // "kf": the paper's Kalman filter on the distribution's mean and covariance
+  kParticle,      // "mcl": the particle filter on the cost volume
+  kOdometryOnly,  // "ro": no measurement; the covariance is the predicted one
+};
+// Throws std::invalid_argument naming the expected names.
+TrackingFilter tracking_filter_from_name(const std::string& name);
+std::string tracking_filter_name(TrackingFilter filter);
+
 struct PoseTrackerParams {
-  std::string filter = "kf";  // kf | mcl | ro
+  TrackingFilter filter = TrackingFilter::kKalman;
   Eigen::Matrix3d step_covariance = Eigen::Vector3d(0.04, 0.04, 3e-4).asDiagonal();
   Eigen::Matrix3d initial_covariance = Eigen::Vector3d(1.0, 1.0, 3e-4).asDiagonal();
   ParticleFilterParams particles;

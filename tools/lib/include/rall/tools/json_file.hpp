@@ -1,5 +1,5 @@
 #pragma once
-// A JSON file read whole, or metrics::InputError naming the file: "<what> not found or
+// A JSON file read whole, or base::InputError naming the file: "<what> not found or
 // unreadable" or "not valid JSON: ..." (exit 2 from the command line).
 #include <filesystem>
 #include <nlohmann/json.hpp>

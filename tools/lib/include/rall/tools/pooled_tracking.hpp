@@ -14,12 +14,12 @@ namespace rall::tools {
 struct FrameErrors {
   std::vector<double> distance_m, trans_m, rot_deg;
 };
-// Throws metrics::InputError naming the file and line of a malformed row.
+// Throws base::InputError naming the file and line of a malformed row.
 FrameErrors read_errors_csv(const std::filesystem::path& path);
 
 // {group: {column: {"trans_rmse_m", "rot_rmse_deg", "trans_median_m", "rot_median_deg",
 // "frames", "sequences": [...]}}} over the runs (read_track_runs of track_dir) whose folder has
-// an errors.csv; groups without runs are absent. Throws metrics::InputError naming a malformed
+// an errors.csv; groups without runs are absent. Throws base::InputError naming a malformed
 // errors.csv and its line.
 nlohmann::json pooled_tracking_rows(const std::vector<TrackRun>& runs,
                                     const std::filesystem::path& track_dir);

@@ -15,18 +15,18 @@
 
 #include "rall/core/map_info.hpp"
 #include "rall/core/pose2.hpp"
-#include "rall/datasets/radar_scan.hpp"
-#include "rall/datasets/sim_params.hpp"
+#include "rall/core/radar/polar_scan.hpp"
+#include "rall/sim/sim_params.hpp"
 
 namespace rall::tools {
 
 struct RealScanSet {
   std::string name;     // robotcar-sample | mulran-sample | a sequence's name
   std::string dataset;  // RobotCar | MulRan
-  datasets::RadarSensor sensor;
+  core::RadarSensor sensor;
   cv::Mat map;  // the lidar map
   core::MapInfo map_info;
-  std::vector<datasets::PolarScan> scans;
+  std::vector<core::PolarScan> scans;
   std::vector<core::Pose2> poses;  // one per scan, map frame
   // The route a simulated world is edited along (the release GT nearby).
   std::vector<core::Pose2> world_route;
@@ -34,7 +34,7 @@ struct RealScanSet {
   std::vector<std::filesystem::path> inputs;  // for provenance
 };
 
-// Throw metrics::InputError naming a missing file. data: the folder holding rall-official/,
+// Throw base::InputError naming a missing file. data: the folder holding rall-official/,
 // robotcar-sample/ and mulran-sample/.
 RealScanSet load_robotcar_sample(const std::filesystem::path& data);
 RealScanSet load_mulran_sample(const std::filesystem::path& data);
@@ -50,8 +50,7 @@ nlohmann::json check_poses_by_map_correlation(const RealScanSet& set);
 
 // The simulator's scans at the set's poses (scan i as frame i, 0.25 s apart), on a world built
 // from the set's map and edited along its world_route.
-std::vector<datasets::PolarScan> simulate_at_poses(const RealScanSet& set,
-                                                   const datasets::RadarSimParams& params,
-                                                   uint64_t seed);
+std::vector<core::PolarScan> simulate_at_poses(const RealScanSet& set,
+                                               const sim::RadarSimParams& params, uint64_t seed);
 
 }  // namespace rall::tools

@@ -59,7 +59,7 @@ struct ReproducePlan {
 // The jobs of a profile. Copies the models it pins into RUNS/models/<name>/ (the model file,
 // training.json and config.json, when absent or changed)
 // and writes the model configs of the ablation variants into RUNS/configs. Throws
-// metrics::InputError naming what is missing (a model file, the release folder).
+// base::InputError naming what is missing (a model file, the release folder).
 ReproducePlan make_reproduce_plan(const PlanOptions& options);
 
 // Whether a job's report exists with provenance.command equal to the job's arguments (the

@@ -9,13 +9,13 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
-#include "rall/datasets/sim_params.hpp"
+#include "rall/sim/sim_params.hpp"
 
 namespace rall::tools {
 
 struct SimVsRealOptions {
   std::filesystem::path data;  // ../shared/data: rall-official, mulran-sample, robotcar-sample
-  datasets::RadarSimParams params;
+  sim::RadarSimParams params;
   uint64_t seed = 1;
 };
 
@@ -24,7 +24,7 @@ struct SimVsRealResult {
   cv::Mat picture;        // BGR: per dataset, map crop | real | simulated | naive
 };
 
-// Throws metrics::InputError naming a missing sample file.
+// Throws base::InputError naming a missing sample file.
 SimVsRealResult compare_sim_with_real(const SimVsRealOptions& options);
 
 }  // namespace rall::tools

@@ -32,6 +32,12 @@ std::optional<std::string> tracking_column(const std::string& filter,
                                            const std::string& measurement,
                                            const std::optional<std::string>& training);
 
+// The label `rall track` writes into a report's method: its column, or for a run the table has
+// no column for (MAD with the particle filter, a learned run whose training is unknown or not
+// the column's) a name of the same form. `training` "" is unknown.
+std::string method_label(const std::string& filter, const std::string& measurement,
+                         const std::string& training);
+
 // The paper's name of the real sequence a run's sequence stands for: "oxford-sim-02" ->
 // "Oxford-02", "dcc-sim-02" -> "DCC-02", "kaist-02" -> "KAIST-02", "riverside-sim-01" ->
 // "Riverside-01". nullopt for names of no paper dataset or without a two-digit number.
@@ -45,7 +51,7 @@ std::optional<std::string> paper_sequence_name(const std::string& sequence);
 // "row_order": [sequences: Oxford, DCC, KAIST, Riverside, then others], "columns": [present
 // columns, in tracking_columns() order], "radar_source": "simulated" | "real" | "mixed",
 // "inputs": [{"path", "sha256"}]}. The four ATE values and nees_mean may be null (a NaN).
-// Throws metrics::InputError for a malformed report (naming the file and the key; a KF on the
+// Throws base::InputError for a malformed report (naming the file and the key; a KF on the
 // network with training null is one), for two runs in one (sequence, column) cell (naming both
 // folders), and when no run is left.
 nlohmann::json build_tracking_table(const std::filesystem::path& runs_dir);

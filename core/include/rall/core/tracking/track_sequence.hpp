@@ -1,0 +1,75 @@
+#pragma once
+// A sequence tracked frame by frame: what `rall track` and `rall demo` run. Per frame the radar
+// sweep is read, the odometry step is made (ICP on the sweep, or the sequence's recorded step),
+// and the tracker takes its step (pose_tracker.hpp: predict; scan → BEV image → embeddings →
+// cost volume → offset distribution → filter update; recovery when lost). The record it returns
+// is what the reports are made from (tools/commands/track_outputs.hpp).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "rall/core/pose2.hpp"
+#include "rall/core/progress.hpp"
+#include "rall/core/radar/polar_scan.hpp"
+#include "rall/core/tracking/measurement_model.hpp"
+#include "rall/core/tracking/pose_tracker.hpp"
+
+namespace rall::core {
+
+// What the loop reads from a sequence. datasets' sequences implement it through
+// tools/commands/sequence_inputs.hpp; tests implement it on synthetic maps.
+class TrackingSource {
+ public:
+  virtual ~TrackingSource() = default;
+  virtual PolarScan scan(int frame) = 0;  // read from its file, or rendered
+  virtual Pose2 ground_truth(int frame) const = 0;
+  // The sequence's recorded odometry from frame - 1 to frame, in frame - 1's body frame.
+  virtual Pose2 recorded_step(int frame) const = 0;
+  virtual cv::Mat model_scan(const PolarScan& scan) = 0;  // the network's scan image
+  virtual cv::Mat map_crop(const Pose2& pose) const = 0;  // the network's map image
+};
+
+enum class OdometrySource {
+  kIcp,       // "icp": our radar odometry on the sweeps
+  kRecorded,  // "file": the sequence's odometry
+};
+// Throws std::invalid_argument naming the expected names.
+OdometrySource odometry_source_from_name(const std::string& name);
+
+struct FrameTiming {
+  double io_ms = 0;           // reading (or rendering) the radar frame: not part of the pipeline
+  double odometry_ms = 0;     // ICP radar odometry
+  double inputs_ms = 0;       // scan to cartesian + map crop at the model's size
+  double measurement_ms = 0;  // the measurement model (networks or MAD)
+  double filter_ms = 0;       // predict + update
+  double search_ms = 0;       // large-offset search of a recovery (0 on most frames)
+  double pipeline_ms() const {
+    return odometry_ms + inputs_ms + measurement_ms + filter_ms + search_ms;
+  }
+};
+
+struct TrackRecord {
+  std::vector<Pose2> estimates, gt;  // per frame, map frame
+  std::vector<Eigen::Matrix3d> covariances;
+  std::vector<double> nis;      // Kalman updates only
+  std::vector<int> recoveries;  // frames where the large-offset search restarted the filter
+  std::vector<FrameTiming> timings;
+};
+
+struct TrackSequenceOptions {
+  int first_frame = 0, end_frame = 0;  // frames [first, end); the filter starts at first's GT
+  OdometrySource odometry = OdometrySource::kIcp;
+  PoseTrackerParams tracker;
+  // At this frame the state jumps by `kidnap` in the last estimate's body frame (-1: never).
+  int kidnap_frame = -1;
+  Pose2 kidnap;
+};
+
+// `model` may be null for the odometry-only filter; `progress` may be null.
+TrackRecord track_sequence(const TrackSequenceOptions& options, TrackingSource& source,
+                           MeasurementModel* model, Progress* progress);
+
+}  // namespace rall::core

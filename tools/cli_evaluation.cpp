@@ -1,0 +1,94 @@
+// CLI11 wiring of `rall evaluate`, `rall convert` and `rall check`.
+#include <memory>
+
+#include "cli_registry.hpp"
+#include "commands/commands.hpp"
+
+namespace rall::tools {
+
+std::vector<RegisteredCommand> register_evaluation_commands(CLI::App& app) {
+  auto ev = std::make_shared<EvaluateArgs>();
+  auto* evaluate = app.add_subcommand("evaluate", "Evaluate an estimated trajectory against GT");
+  evaluate->add_option("--gt", ev->gt, "Ground-truth trajectory")
+      ->required()
+      ->check(CLI::ExistingFile);
+  evaluate->add_option("--est", ev->est, "Estimated trajectory")
+      ->required()
+      ->check(CLI::ExistingFile);
+  evaluate->add_option("--format", ev->format, "rall | rall-rel | kitti | tum (default: detect)");
+  evaluate->add_option("--gt-format", ev->gt_format, "GT format when it differs from --format");
+  evaluate->add_option("--cov", ev->cov, "Per-frame covariances (9 numbers per line)")
+      ->check(CLI::ExistingFile);
+  evaluate->add_option("--align", ev->align, "ATE alignment: none | first | se2 | se3 | sim3")
+      ->capture_default_str();
+  evaluate->add_option("--rpg-align", ev->rpg_align, "Alignment whose scale RPG uses")
+      ->capture_default_str();
+  evaluate->add_option("--lengths", ev->lengths, "KITTI segment lengths in metres")->delimiter(',');
+  evaluate->add_flag("--strict", ev->strict, "Different lengths of GT and estimate are an error");
+  evaluate->add_option("--plot", ev->plot_dir,
+                       "Write the trajectory coloured by error, error against distance and KITTI "
+                       "drift against segment length (PNG + CSV) into this folder");
+  evaluate->add_option("--map", ev->map, "map.json: draw the trajectory plot over this map")
+      ->check(CLI::ExistingFile);
+  evaluate
+      ->add_option("--gt-stamps", ev->gt_stamps, "Stamps of the GT poses (first number per line)")
+      ->check(CLI::ExistingFile);
+  evaluate->add_option("--est-stamps", ev->est_stamps, "Stamps of the estimated poses")
+      ->check(CLI::ExistingFile);
+  evaluate
+      ->add_option("--stamps-unit", ev->stamps_unit, "Unit of the stamps files: s | ms | us | ns")
+      ->check(CLI::IsMember({"s", "ms", "us", "ns"}))
+      ->capture_default_str();
+  evaluate
+      ->add_option("--t-max-diff", ev->t_max_diff_s,
+                   "Largest stamp difference of a pair [s] (pairing by time, as evo's t_max_diff)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  evaluate->add_option("--t-offset", ev->t_offset_s, "Added to the estimate's stamps [s]")
+      ->capture_default_str();
+  evaluate->add_option("--rpe-delta", ev->rpe_delta, "RPE pair distance (in --rpe-unit)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  evaluate->add_option("--rpe-unit", ev->rpe_unit, "frames | m (metres of GT path)")
+      ->check(CLI::IsMember({"frames", "m"}))
+      ->capture_default_str();
+  evaluate->add_flag("--all-pairs", ev->rpe_all_pairs,
+                     "RPE from every pose, not consecutive pairs (evo's --all_pairs)");
+  evaluate->add_option("--out", ev->out, "Write the JSON report here");
+
+  auto cv = std::make_shared<ConvertArgs>();
+  auto* convert = app.add_subcommand("convert", "Convert a trajectory between formats");
+  convert->add_option("--in", cv->in, "Input trajectory")->required()->check(CLI::ExistingFile);
+  convert->add_option("--from", cv->from, "rall | rall-rel | kitti | tum (default: detect)")
+      ->check(CLI::IsMember({"rall", "rall-rel", "kitti", "tum"}));
+  convert->add_option("--to", cv->to, "rall | rall-rel | kitti | tum")
+      ->required()
+      ->check(CLI::IsMember({"rall", "rall-rel", "kitti", "tum"}));
+  convert->add_option("--out", cv->out, "Output file (written atomically)")->required();
+  convert->add_option("--stamps", cv->stamps, "Stamps of the poses (first number per line)")
+      ->check(CLI::ExistingFile);
+  convert->add_option("--stamps-unit", cv->stamps_unit, "s | ms | us | ns")
+      ->check(CLI::IsMember({"s", "ms", "us", "ns"}))
+      ->capture_default_str();
+  convert->add_option("--start", cv->start, "X Y THETA_DEG where rall-rel steps begin")
+      ->expected(3)
+      ->capture_default_str();
+
+  auto ck = std::make_shared<CheckArgs>();
+  auto* check = app.add_subcommand("check", "Compare a report with a committed baseline");
+  check->add_option("--baseline", ck->baseline, "Baseline JSON")
+      ->required()
+      ->check(CLI::ExistingFile);
+  check->add_option("--report", ck->report, "Fresh JSON report")
+      ->required()
+      ->check(CLI::ExistingFile);
+  check->add_option("--rel-tol", ck->rel, "Relative tolerance")->capture_default_str();
+  check->add_option("--abs-tol", ck->abs, "Absolute tolerance")->capture_default_str();
+  check->add_option("--tolerance", ck->overrides, "Per-key override PATTERN=REL[,ABS]");
+  check->add_option("--ignore", ck->ignore, "Key pattern to skip (provenance always is)");
+  return {{evaluate, [ev] { return run_evaluate(*ev); }},
+          {convert, [cv] { return run_convert(*cv); }},
+          {check, [ck] { return run_check(*ck); }}};
+}
+
+}  // namespace rall::tools
