@@ -30,13 +30,7 @@ std::vector<RegisteredCommand> register_example_commands(CLI::App& app) {
       ->capture_default_str();
   demo_cmd->add_option("--threads", demo->threads, "Render and torch threads")
       ->capture_default_str();
-  demo_cmd
-      ->add_option(
-          "--precision", demo->precision,
-          "Network arithmetic: fp32 (reference) | bf16 (oneDNN) | auto (bf16 where the CPU "
-          "has it natively; see results/bench/README.md)")
-      ->check(CLI::IsMember({"fp32", "bf16", "auto"}))
-      ->capture_default_str();
+  add_precision_option(demo_cmd, demo->precision);
   demo_cmd->add_flag("--quiet", demo->quiet, kQuietHelp);
   demo_cmd->add_option("--weights", demo->weights,
                        "Model for the localization (default: the committed quick model)");

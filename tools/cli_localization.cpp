@@ -102,13 +102,7 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
                     "Training of the weights: l12 | l12_l3 (default: "
                     "from training.json beside them)");
   track->add_option("--threads", tr->threads, "Torch threads")->capture_default_str();
-  track
-      ->add_option(
-          "--precision", tr->precision,
-          "Network arithmetic: fp32 (reference) | bf16 (oneDNN) | auto (bf16 where the CPU "
-          "has it natively; see results/bench/README.md)")
-      ->check(CLI::IsMember({"fp32", "bf16", "auto"}))
-      ->capture_default_str();
+  add_precision_option(track, tr->precision);
   track->add_option("--particles", tr->particles, "MCL particles")->capture_default_str();
   track->add_option("--seed", tr->seed, "MCL seed")->capture_default_str();
   track->add_option("--odom-sigma-m", tr->odom_sigma_m, "Sigma_m per step, x and y [m]")
@@ -148,13 +142,7 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
   search->add_option("--seed", sa->seed, "Seed of the samples")->capture_default_str();
   search->add_flag("--quiet", sa->quiet, kQuietHelp);
   search->add_option("--threads", sa->threads, "Torch threads")->capture_default_str();
-  search
-      ->add_option(
-          "--precision", sa->precision,
-          "Network arithmetic: fp32 (reference) | bf16 (oneDNN) | auto (bf16 where the CPU "
-          "has it natively; see results/bench/README.md)")
-      ->check(CLI::IsMember({"fp32", "bf16", "auto"}))
-      ->capture_default_str();
+  add_precision_option(search, sa->precision);
   search->add_option("--out", sa->out, "report.json")->required();
   out.push_back({search, [sa] { return run_search(*sa); }});
 

@@ -2,6 +2,7 @@
 // Subcommand groups register themselves with the CLI11 app; main runs the one that was given.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace rall::tools {
@@ -9,6 +10,16 @@ namespace rall::tools {
 // Every long command's --quiet (core/progress.hpp).
 inline constexpr const char* kQuietHelp =
     "No progress output (otherwise a live line on a terminal, log lines when redirected)";
+
+// Every network command's --precision (core/inference_options.hpp).
+inline void add_precision_option(CLI::App* command, std::string& precision) {
+  command
+      ->add_option("--precision", precision,
+                   "Network arithmetic: fp32 (reference) | bf16 (oneDNN) | auto (bf16 where the "
+                   "CPU has it natively; see results/bench/README.md)")
+      ->check(CLI::IsMember({"fp32", "bf16", "auto"}))
+      ->capture_default_str();
+}
 
 struct RegisteredCommand {
   CLI::App* command;

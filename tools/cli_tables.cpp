@@ -57,13 +57,7 @@ std::vector<RegisteredCommand> register_table_commands(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   table_real->add_option("--seed", tr->seed, "Offsets and simulated scans")->capture_default_str();
   table_real->add_option("--threads", tr->threads, "Torch threads")->capture_default_str();
-  table_real
-      ->add_option(
-          "--precision", tr->precision,
-          "Network arithmetic: fp32 (reference) | bf16 (oneDNN) | auto (bf16 where the CPU "
-          "has it natively; see results/bench/README.md)")
-      ->check(CLI::IsMember({"fp32", "bf16", "auto"}))
-      ->capture_default_str();
+  add_precision_option(table_real, tr->precision);
   table_real->add_flag("--quiet", tr->quiet, "No progress lines");
   table_real->add_flag("--check-ground-truth", tr->check_ground_truth,
                        "Record where map correlation would move each scan's pose (slow)");
