@@ -105,7 +105,7 @@ TEST(ModelInputs, AreaDownsampleAveragesBlocks) {
 
 TEST(TrainingOptions, RoundTripDefaultMissingKeysAndRefuseUnknownOnes) {
   training::TrainingOptions o;
-  o.stage = "l3";
+  o.stage = training::TrainingStage::kL3;
   o.l3_form = "nll";
   o.l3_covariance_gradient = false;
   o.max_grad_norm = 2.5;
@@ -116,6 +116,16 @@ TEST(TrainingOptions, RoundTripDefaultMissingKeysAndRefuseUnknownOnes) {
   EXPECT_EQ(old.l3_form, "det");
   EXPECT_TRUE(old.l3_covariance_gradient);
   EXPECT_EQ(old.max_grad_norm, 0.0);
+  EXPECT_EQ(old.stage, training::TrainingStage::kL3);
+  EXPECT_EQ(training::to_json(o).at("stage"), "l3");
+  try {
+    training::training_options_from_json({{"stage", "l4"}}, "stage.json");
+    FAIL() << "an unknown stage was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("stage.json: training stage must be identity, l12 or l3"),
+              std::string::npos)
+        << e.what();
+  }
   try {
     training::training_options_from_json({{"l3_from", "nll"}}, "typo.json");
     FAIL() << "an unknown key was accepted";
@@ -161,7 +171,7 @@ TEST(Trainer, StageL3RunsThroughTheFilter) {
   const auto data = synthetic_data(m, c);
   const fs::path out = fresh_dir("rall_trainer_l3");
   auto o = few_steps(2);
-  o.stage = "l3";
+  o.stage = training::TrainingStage::kL3;
   auto run = [&](const std::string& name, const training::TrainingOptions& options) {
     training::train(c, options, data, {out / name, "", true, false, true});
     std::vector<nlohmann::json> steps;
@@ -230,7 +240,7 @@ TEST(Trainer, IdentityStageLowersTheReconstructionError) {
   const auto data = synthetic_data(m, c);
   const fs::path out = fresh_dir("rall_trainer_identity");
   auto o = few_steps(12);
-  o.stage = "identity";
+  o.stage = training::TrainingStage::kIdentity;
   o.validate_every = 12;
   training::train(c, o, data, {out, "", true, false, true});
   const auto first = logged_entry(out / "log.jsonl", 0), last = logged_entry(out / "log.jsonl", 12);
@@ -247,7 +257,7 @@ TEST(Trainer, MismatchInitNeedsFrozenBatchNormAndBeatsRandomInitAtStepZero) {
   const fs::path root = fresh_dir("rall_trainer_mismatch");
   // The embeddings of a short identity stage, then step-0 validation of both patch inits.
   auto warm = few_steps(40);
-  warm.stage = "identity";
+  warm.stage = training::TrainingStage::kIdentity;
   warm.batch = 4;
   training::train(c, warm, data, {root / "identity", "", true, false, true});
   auto error_at_zero = [&](const std::string& init) {
@@ -275,7 +285,7 @@ TEST(Trainer, StageL3FromAFullModelStartsFromThatModel) {
   const fs::path root = fresh_dir("rall_trainer_l3_from_l12");
   training::train(c, few_steps(2), data, {root / "l12", "", true, false, true});
   auto o = few_steps(1);
-  o.stage = "l3";
+  o.stage = training::TrainingStage::kL3;
   training::train(c, o, data,
                   {root / "l3", root / "l12" / "model.safetensors", false, false, true});
   // Same validation set (same seed and frames), same weights: the same error, so nothing (such as

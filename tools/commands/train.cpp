@@ -98,7 +98,7 @@ void plot_loss_curve(const fs::path& out) {
 int run_train(const TrainArgs& args) {
   const core::ModelConfig config = core::load_config(args.preset);
   core::training::TrainingOptions o;
-  o.stage = args.stage;
+  o.stage = core::training::training_stage_from_name(args.stage);
   o.steps = args.steps;
   o.batch = args.batch;
   o.learning_rate = args.lr;
@@ -116,7 +116,7 @@ int run_train(const TrainArgs& args) {
   o.augmentation = args.augment;
   SequenceInputs inputs(args.train, config);
   const core::training::TrainingData data = data_from(inputs, args);
-  if (o.stage == "l3" && !data.odometry)
+  if (o.stage == core::training::TrainingStage::kL3 && !data.odometry)
     throw std::invalid_argument(args.train + ": stage l3 needs the sequence's odometry file");
   core::training::TrainingRun run;
   run.out_dir = args.out;
@@ -124,7 +124,7 @@ int run_train(const TrainArgs& args) {
   run.init_is_embedding_only = !args.init_full_model;
   run.resume = args.resume;
   run.quiet = args.quiet;
-  std::cout << "rall train: stage " << o.stage << ", preset " << config.preset << ", "
+  std::cout << "rall train: stage " << args.stage << ", preset " << config.preset << ", "
             << data.description << " (" << data.train_frames.size() << " training, "
             << data.validation_frames.size() << " validation frames), " << o.steps
             << " steps, batch " << o.batch << ", " << o.threads << " threads -> " << args.out
@@ -135,7 +135,7 @@ int run_train(const TrainArgs& args) {
   std::vector<fs::path> hashed = {fs::path(args.train) / "sequence.json"};
   if (!args.init.empty()) hashed.emplace_back(args.init);
   if (fs::exists(args.preset)) hashed.emplace_back(args.preset);
-  const nlohmann::json report = {{"stage", o.stage},
+  const nlohmann::json report = {{"stage", args.stage},
                                  {"steps_done", result.steps_done},
                                  {"early_stopped", result.early_stopped},
                                  {"best_validation_error", result.best_validation_error},

@@ -30,9 +30,6 @@ namespace {
 void check_inputs(const ModelConfig& config, const TrainingOptions& o, const TrainingData& data) {
   validate(config);
   nn::l3_form_from_name(o.l3_form);  // a bad name fails before any work
-  if (o.stage != "l12" && o.stage != "l3" && o.stage != "identity")
-    throw std::invalid_argument("training stage must be identity, l12 or l3, got '" + o.stage +
-                                "'");
   if (o.steps < 1 || o.batch < 1 || o.checkpoint_every < 1 || o.validate_every < 1 ||
       o.lr_decay_every < 1 || o.validation_samples < 1 || o.threads < 1 ||
       !(o.learning_rate > 0.0) || !(o.patch_lr_scale > 0.0) || !(o.radar_lr_scale >= 0.0))
@@ -51,7 +48,7 @@ void check_inputs(const ModelConfig& config, const TrainingOptions& o, const Tra
   if (o.patch_init == "mismatch" && (!config.use_patch_net || config.patch_norm != "frozen"))
     throw std::invalid_argument(
         "patch_init mismatch needs the patch network with patch_norm frozen");
-  if (o.stage == "l3") {
+  if (o.stage == TrainingStage::kL3) {
     if (!data.odometry)
       throw std::invalid_argument("training stage l3 needs odometry between frames");
     if (static_cast<int>(data.train_frames.size()) < config.l3_run_frames)
@@ -148,14 +145,15 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
   std::ofstream log(log_path, std::ios::app);
   TrainingResult result;
   const int64_t first_step = state.step;
-  Progress progress("train " + o.stage + ": step", progress_mode(run.quiet), first_step);
+  Progress progress("train " + training_stage_name(o.stage) + ": step", progress_mode(run.quiet),
+                    first_step);
   auto validate = [&] {
-    return o.stage == "identity" ? validate_identity(net, validation)
-                                 : validate_offsets(net, validation);
+    return o.stage == TrainingStage::kIdentity ? validate_identity(net, validation)
+                                               : validate_offsets(net, validation);
   };
   // Only a new similarity network is calibrated: recalibrating a loaded one (stage l3 from
   // stage l12's model) would replace the statistics its weights were trained with.
-  if (first_step == 0 && config.patch_norm == "frozen" && o.stage != "identity" &&
+  if (first_step == 0 && config.patch_norm == "frozen" && o.stage != TrainingStage::kIdentity &&
       fresh_patch_net) {
     std::vector<OffsetBatch> calibration;
     for (int b = 0; b < 4; ++b) {
@@ -190,7 +188,7 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
   }
   std::future<OffsetBatch> next_l12;
   std::future<RunBatch> next_l3;
-  if (o.stage != "l3")
+  if (o.stage != TrainingStage::kL3)
     next_l12 = std::async(std::launch::async, prepare_l12, state.step);
   else
     next_l3 = std::async(std::launch::async, prepare_l3, state.step);
@@ -199,10 +197,10 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
     const auto t0 = std::chrono::steady_clock::now();
     set_learning_rate(optimizer, learning_rate_at(o, step), o);
     StepLosses losses;
-    if (o.stage != "l3") {
+    if (o.stage != TrainingStage::kL3) {
       const OffsetBatch batch = next_l12.get();
       if (step + 1 < o.steps) next_l12 = std::async(std::launch::async, prepare_l12, step + 1);
-      losses = o.stage == "l12" ? l12_step(net, batch) : identity_step(net, batch);
+      losses = o.stage == TrainingStage::kL12 ? l12_step(net, batch) : identity_step(net, batch);
     } else {
       const RunBatch runs = next_l3.get();
       if (step + 1 < o.steps) next_l3 = std::async(std::launch::async, prepare_l3, step + 1);
@@ -224,9 +222,9 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
                             {"lr", learning_rate_at(o, step)},
                             {"step_s", step_s},
                             {"grad_norm", grad_norm}};
-    entry[o.stage == "identity" ? "scan_mse" : "l1"] = losses.l1;
-    entry[o.stage == "identity" ? "map_mse" : "l2"] = losses.l2;
-    if (o.stage == "l3") entry["l3"] = losses.l3;
+    entry[o.stage == TrainingStage::kIdentity ? "scan_mse" : "l1"] = losses.l1;
+    entry[o.stage == TrainingStage::kIdentity ? "map_mse" : "l2"] = losses.l2;
+    if (o.stage == TrainingStage::kL3) entry["l3"] = losses.l3;
     state.step = step + 1;
     bool stop = false;
     if (state.step % o.validate_every == 0 || state.step == o.steps) {
@@ -235,8 +233,8 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
       stop = plateaued(o, state.validation_history, state.step, v.error);
       state.validation_history.push_back({{"step", state.step}, {"error", v.error}});
       keep_if_best(v);
-      progress.note("train " + o.stage + ": validation at step " + std::to_string(state.step) +
-                    ": " + v.text);
+      progress.note("train " + training_stage_name(o.stage) + ": validation at step " +
+                    std::to_string(state.step) + ": " + v.text);
     }
     log << entry.dump() << "\n";
     log.flush();

@@ -5,8 +5,27 @@
 
 namespace rall::core::training {
 
+TrainingStage training_stage_from_name(const std::string& name) {
+  if (name == "identity") return TrainingStage::kIdentity;
+  if (name == "l12") return TrainingStage::kL12;
+  if (name == "l3") return TrainingStage::kL3;
+  throw std::invalid_argument("training stage must be identity, l12 or l3, got '" + name + "'");
+}
+
+std::string training_stage_name(TrainingStage stage) {
+  switch (stage) {
+    case TrainingStage::kIdentity:
+      return "identity";
+    case TrainingStage::kL12:
+      return "l12";
+    case TrainingStage::kL3:
+      return "l3";
+  }
+  throw std::invalid_argument("unknown training stage");
+}
+
 nlohmann::json to_json(const TrainingOptions& o) {
-  return {{"stage", o.stage},
+  return {{"stage", training_stage_name(o.stage)},
           {"steps", o.steps},
           {"batch", o.batch},
           {"learning_rate", o.learning_rate},
@@ -45,7 +64,13 @@ TrainingOptions training_options_from_json(const nlohmann::json& j, const std::s
                                   j.at(key).dump() + ")");
     }
   };
-  read("stage", o.stage);
+  std::string stage = training_stage_name(o.stage);
+  read("stage", stage);
+  try {
+    o.stage = training_stage_from_name(stage);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(source + ": " + e.what());
+  }
   read("steps", o.steps);
   read("batch", o.batch);
   read("learning_rate", o.learning_rate);

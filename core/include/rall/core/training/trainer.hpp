@@ -31,9 +31,15 @@
 
 namespace rall::core::training {
 
+// The stages of the header comment; the names are those of the CLI and of training.json.
+enum class TrainingStage { kIdentity, kL12, kL3 };
+// Throws std::invalid_argument naming the expected names.
+TrainingStage training_stage_from_name(const std::string& name);
+std::string training_stage_name(TrainingStage stage);
+
 struct TrainingOptions {
-  std::string stage = "l12";  // identity | l12 | l3
-  int64_t steps = 20000;      // total, counting steps done before a resume
+  TrainingStage stage = TrainingStage::kL12;
+  int64_t steps = 20000;  // total, counting steps done before a resume
   int batch = 1;
   double learning_rate = 1e-4;
   double patch_lr_scale = 0.01;  // the similarity network's rate relative to the embeddings'
