@@ -156,6 +156,28 @@ TEST(ReproducePlan, AJobIsFinishedOnlyWithItsCommandAndUnchangedInputs) {
   EXPECT_TRUE(job_is_finished(job, runs, &why, InputCheck::kWherePresent)) << why;
 }
 
+TEST(ReproducePlan, ATrainJobIsFinishedOnlyWithItsModel) {
+  const fs::path runs = fresh_dir("train-finished");
+  const fs::path input = runs / "sequences" / "s" / "sequence.json";
+  base::write_text_atomically(input, "{\"name\": \"s\"}");
+  PlannedJob job;
+  job.id = "train-x";
+  job.kind = JobKind::kTrain;
+  job.args = {"train", "--stage", "l12", "--train", "sequences/s", "--out", "train/x"};
+  job.report = "train/x/train_report.json";
+  write_report(runs, job, "rall", input);
+  json report = json::parse(std::ifstream(runs / job.report));
+  report["model"] = "train/x/model.safetensors";
+  base::write_text_atomically(runs / job.report, report.dump());
+  std::string why;
+  EXPECT_FALSE(job_is_finished(job, runs, &why));
+  EXPECT_EQ(why, "its model 'train/x/model.safetensors' is missing");
+  // Tables merge from copies without model files: there the report is enough.
+  EXPECT_TRUE(job_is_finished(job, runs, &why, InputCheck::kWherePresent)) << why;
+  base::write_text_atomically(runs / "train/x/model.safetensors", "weights");
+  EXPECT_TRUE(job_is_finished(job, runs, &why)) << why;
+}
+
 TEST(ReproducePlan, JobFilesLeaveFinishedJobsOutAndSlurmScriptsParse) {
   RALL_REQUIRE_SHARED_DATA(data, "");
   const fs::path dir = fresh_dir("files");

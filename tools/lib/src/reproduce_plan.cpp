@@ -68,6 +68,13 @@ bool job_is_finished(const PlannedJob& job, const fs::path& runs, std::string* w
     }
     if (sha256_file(input) != hash.get<std::string>()) return fail("input " + path + " changed");
   }
+  // Later jobs read a train job's model, so its report alone does not finish it (a run killed
+  // between the two, or a copy without model files, must train again).
+  if (job.kind == JobKind::kTrain && check == InputCheck::kAll) {
+    const std::string model = j.value("model", "");
+    if (model.empty() || !fs::exists(runs / model))
+      return fail("its model '" + model + "' is missing");
+  }
   return true;
 }
 
