@@ -1,5 +1,5 @@
-# rall_sim (datasets/sim/): the radar simulator and the procedural world. Depends on core and
-# metrics' trajectory I/O, never on the rest of datasets.
+# rall_sim (datasets/sim/): the radar simulator and the procedural world. Depends on core only,
+# never on the rest of datasets.
 add_subdirectory(sim)
 
 # rall_datasets: dataset and release adapters. Depends on core, metrics (for trajectory I/O) and

@@ -12,4 +12,4 @@ add_library(rall_sim STATIC
   world/world_render.cpp
 )
 target_include_directories(rall_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rall_sim PUBLIC rall_core rall_metrics PRIVATE rall_warnings)
+target_link_libraries(rall_sim PUBLIC rall_core PRIVATE rall_warnings)

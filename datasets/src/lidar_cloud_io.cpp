@@ -11,7 +11,6 @@
 
 #include "rall/base/atomic_write.hpp"
 #include "rall/base/input_error.hpp"
-#include "rall/metrics/trajectory_io.hpp"
 
 namespace rall::datasets {
 namespace {

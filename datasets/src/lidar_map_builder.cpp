@@ -14,7 +14,6 @@
 
 #include "rall/base/input_error.hpp"
 #include "rall/datasets/mulran_global_pose.hpp"
-#include "rall/datasets/png_file.hpp"
 #include "rall/datasets/robotcar_odometry.hpp"
 
 namespace rall::datasets {

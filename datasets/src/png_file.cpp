@@ -12,7 +12,6 @@
 
 #include "png_decode.hpp"
 #include "rall/base/input_error.hpp"
-#include "rall/metrics/trajectory_io.hpp"
 
 namespace rall::datasets {
 namespace {

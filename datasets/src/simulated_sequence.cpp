@@ -15,7 +15,6 @@
 #include "rall/datasets/pose_file.hpp"
 #include "rall/datasets/robotcar_radar.hpp"
 #include "rall/datasets/sequence.hpp"
-#include "rall/metrics/trajectory_io.hpp"
 #include "rall/sim/sim_world.hpp"
 
 namespace rall::datasets {

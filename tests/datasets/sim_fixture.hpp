@@ -8,7 +8,6 @@
 
 #include "rall/core/map_info.hpp"
 #include "rall/core/png_write.hpp"
-#include "rall/datasets/png_file.hpp"
 
 namespace rall::test {
 

@@ -6,7 +6,6 @@
 #include <opencv2/core.hpp>
 
 #include "rall/core/png_write.hpp"
-#include "rall/datasets/png_file.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

@@ -6,7 +6,6 @@
 #include <fstream>
 
 #include "rall/base/atomic_write.hpp"
-#include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/paper_tables.hpp"
 #include "rall/tools/pooled_tracking.hpp"
 #include "rall/tools/reproduce_tables.hpp"

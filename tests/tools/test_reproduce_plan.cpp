@@ -7,7 +7,6 @@
 #include <set>
 
 #include "rall/base/atomic_write.hpp"
-#include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/provenance.hpp"
 #include "rall/tools/reproduce_plan.hpp"
 #include "shared_data.hpp"

@@ -3,7 +3,6 @@
 
 #include "commands.hpp"
 #include "rall/core/png_write.hpp"
-#include "rall/datasets/png_file.hpp"
 #include "rall/datasets/polar_to_cartesian.hpp"
 #include "rall/datasets/radar_file.hpp"
 

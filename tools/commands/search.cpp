@@ -13,7 +13,6 @@
 #include "rall/core/tracking/offset_search.hpp"
 #include "rall/metrics/offset_error.hpp"
 #include "rall/metrics/report.hpp"
-#include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/provenance.hpp"
 
 namespace rall::tools {

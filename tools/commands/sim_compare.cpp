@@ -7,8 +7,6 @@
 #include "commands.hpp"
 #include "rall/base/atomic_write.hpp"
 #include "rall/core/png_write.hpp"
-#include "rall/datasets/png_file.hpp"
-#include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/provenance.hpp"
 #include "rall/tools/sim_vs_real.hpp"
 

@@ -13,7 +13,6 @@
 #include "rall/datasets/pose_file.hpp"
 #include "rall/datasets/sequence.hpp"
 #include "rall/datasets/simulated_sequence.hpp"
-#include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/provenance.hpp"
 
 namespace rall::tools {

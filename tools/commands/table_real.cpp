@@ -15,8 +15,6 @@
 
 #include "rall/base/random.hpp"
 #include "rall/datasets/model_scan.hpp"
-#include "rall/datasets/png_file.hpp"
-#include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/provenance.hpp"
 #include "rall/tools/real_radar_table.hpp"
 #include "rall/tools/real_samples.hpp"

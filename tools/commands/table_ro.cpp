@@ -4,7 +4,6 @@
 
 #include "commands.hpp"
 #include "rall/base/input_error.hpp"
-#include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/data_home.hpp"
 #include "rall/tools/provenance.hpp"
 #include "rall/tools/ro_table.hpp"

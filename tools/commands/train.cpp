@@ -9,7 +9,6 @@
 #include "commands/sequence_inputs.hpp"
 #include "rall/base/atomic_write.hpp"
 #include "rall/core/training/trainer.hpp"
-#include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/line_plot.hpp"
 #include "rall/tools/provenance.hpp"
 

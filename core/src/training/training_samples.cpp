@@ -12,13 +12,13 @@ constexpr uint64_t kTrainStream = 0x7472616e;  // distinct streams for training 
 constexpr uint64_t kValidationStream = 0x76616c69;
 constexpr uint64_t kAugmentStream = 0x61756720;
 
-uint64_t splitmix64(uint64_t x) {
-  return base::splitmix64(x);  // x is the state, advanced on this copy
-}
-
-// The one derivation of every per-sample draw: engines and augmentation keys alike.
+// The one derivation of every per-sample draw: engines and augmentation keys alike. Each
+// base::splitmix64 call advances its own copy of the state (the argument), as a pure hash.
 uint64_t stream_key(uint64_t seed, uint64_t stream, uint64_t index) {
-  return splitmix64(splitmix64(splitmix64(seed) ^ stream) ^ index);
+  uint64_t s0 = seed;
+  uint64_t s1 = base::splitmix64(s0) ^ stream;
+  uint64_t s2 = base::splitmix64(s1) ^ index;
+  return base::splitmix64(s2);
 }
 
 }  // namespace

@@ -10,7 +10,6 @@
 
 #include "rall/base/atomic_write.hpp"
 #include "rall/core/png_write.hpp"
-#include "rall/metrics/trajectory_io.hpp"
 #include "world_drive.hpp"
 #include "world_random.hpp"
 #include "world_render.hpp"

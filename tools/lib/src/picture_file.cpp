@@ -6,7 +6,6 @@
 #include <vector>
 
 #include "rall/base/atomic_write.hpp"
-#include "rall/metrics/trajectory_io.hpp"
 
 namespace rall::tools {
 

@@ -6,7 +6,6 @@
 #include <sstream>
 
 #include "rall/base/atomic_write.hpp"
-#include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/provenance.hpp"
 
 namespace rall::tools {

@@ -7,7 +7,6 @@
 #include "rall/base/input_error.hpp"
 #include "rall/core/model_config.hpp"
 #include "rall/datasets/named_sequences.hpp"
-#include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/provenance.hpp"
 #include "rall/tools/reproduce_plan.hpp"
 

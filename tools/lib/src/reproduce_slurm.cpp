@@ -5,7 +5,6 @@
 
 #include "rall/base/atomic_write.hpp"
 #include "rall/base/input_error.hpp"
-#include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/reproduce_plan.hpp"
 
 namespace rall::tools {

@@ -7,7 +7,6 @@
 
 #include "rall/base/atomic_write.hpp"
 #include "rall/base/input_error.hpp"
-#include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/box_plot.hpp"
 #include "rall/tools/json_file.hpp"
 #include "rall/tools/line_plot.hpp"

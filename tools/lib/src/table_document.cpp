@@ -7,7 +7,6 @@
 #include <utility>
 
 #include "rall/base/atomic_write.hpp"
-#include "rall/metrics/trajectory_io.hpp"
 
 namespace rall::tools {
 
