@@ -24,9 +24,10 @@ rall::core::RadarSensor sensor_for(bool robotcar) {
   return robotcar ? rall::core::cts350x() : rall::core::cir204h();
 }
 
-void BM_SimulateFrame(benchmark::State& state, bool robotcar) {
+void simulate_frames(benchmark::State& state, bool robotcar, rall::sim::SpeckleKernel speckle) {
   const rall::sim::GeneratedWorld& w = demo_world();
-  const rall::sim::RadarSimParams params;
+  rall::sim::RadarSimParams params;
+  params.speckle_kernel = speckle;
   const rall::sim::SimWorld world(w.map, w.info, w.gt, params, 1);
   const rall::sim::RadarSimulator sim(world, sensor_for(robotcar), params, 1);
   int frame = 0;
@@ -36,8 +37,20 @@ void BM_SimulateFrame(benchmark::State& state, bool robotcar) {
   }
   state.SetLabel("ms per frame; one thread");
 }
-BENCHMARK_CAPTURE(BM_SimulateFrame, rall::core::cts350x, true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_SimulateFrame, rall::core::cir204h, false)->Unit(benchmark::kMillisecond);
+
+void BM_SimulateFrame(benchmark::State& state, bool robotcar) {
+  simulate_frames(state, robotcar, rall::sim::SpeckleKernel::kVectorised);
+}
+BENCHMARK_CAPTURE(BM_SimulateFrame, cts350x, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SimulateFrame, cir204h, false)->Unit(benchmark::kMillisecond);
+
+// The speckle drawn per bin through libm, as before 2026-12-18; the rest of the frame is the
+// same code (and gives the same bytes) as BM_SimulateFrame.
+void BM_SimulateFrame_Reference(benchmark::State& state, bool robotcar) {
+  simulate_frames(state, robotcar, rall::sim::SpeckleKernel::kReference);
+}
+BENCHMARK_CAPTURE(BM_SimulateFrame_Reference, cts350x, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SimulateFrame_Reference, cir204h, false)->Unit(benchmark::kMillisecond);
 
 void BM_ReadSimulatedFrame(benchmark::State& state, bool robotcar) {
   const rall::sim::GeneratedWorld& w = demo_world();
@@ -59,7 +72,7 @@ void BM_ReadSimulatedFrame(benchmark::State& state, bool robotcar) {
   }
   state.SetLabel("decode + polar to cartesian 512 px at 0.25 m");
 }
-BENCHMARK_CAPTURE(BM_ReadSimulatedFrame, rall::core::cts350x, true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ReadSimulatedFrame, rall::core::cir204h, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ReadSimulatedFrame, cts350x, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ReadSimulatedFrame, cir204h, false)->Unit(benchmark::kMillisecond);
 
 }  // namespace

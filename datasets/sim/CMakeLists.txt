@@ -3,6 +3,7 @@ add_library(rall_sim STATIC
   radar/sim_params.cpp
   radar/sim_world.cpp
   radar/radar_simulator.cpp
+  radar/speckle_field.cpp
   world/world_generator.cpp
   world/world_params.cpp
   world/world_layout.cpp

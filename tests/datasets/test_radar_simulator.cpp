@@ -203,3 +203,40 @@ TEST(TextureStats, DistancesAndAutocorrelationsOnKnownImages) {
 }
 
 }  // namespace
+
+// The vectorised speckle kernel changes the bytes, not the radar: against the reference kernel,
+// a frame's statistics move no more than between two seeds of one kernel.
+TEST(RadarSimulator, SpeckleKernelsDrawOneDistribution) {
+  const auto f = test::make_sim_fixture(fs::temp_directory_path() / "rall_sim_speckle_kernels");
+  sim::RadarSimParams vectorised, reference;
+  reference.speckle_kernel = sim::SpeckleKernel::kReference;
+  const sim::SimWorld world(f.map, f.info, f.route, vectorised, 11);
+  auto stats = [&](const sim::RadarSimParams& p, uint64_t seed) {
+    const sim::RadarSimulator sim(world, core::cts350x(), p, seed);
+    return datasets::compute_texture_stats({sim.render(5, f.route[5], 1.25, 0)}, {});
+  };
+  const auto fast = stats(vectorised, 11), slow = stats(reference, 11),
+             slow2 = stats(reference, 12);
+  const double across_seeds = datasets::histogram_jsd_bits(slow.histogram, slow2.histogram);
+  EXPECT_GT(datasets::histogram_jsd_bits(fast.histogram, slow.histogram), 0.0);  // other bytes
+  EXPECT_LT(datasets::histogram_jsd_bits(fast.histogram, slow.histogram), 3 * across_seeds + 1e-4);
+  EXPECT_NEAR(fast.mean_intensity, slow.mean_intensity,
+              3 * std::abs(slow.mean_intensity - slow2.mean_intensity) + 0.05);
+  EXPECT_NEAR(fast.empty_fraction, slow.empty_fraction,
+              3 * std::abs(slow.empty_fraction - slow2.empty_fraction) + 1e-3);
+  EXPECT_NEAR(fast.range_autocorr[0], slow.range_autocorr[0], 0.01);
+  EXPECT_NEAR(fast.azimuth_autocorr[0], slow.azimuth_autocorr[0], 0.01);
+  std::printf("JSD fast/reference %.2e bits, reference seeds 11/12 %.2e; mean %.3f / %.3f / %.3f\n",
+              datasets::histogram_jsd_bits(fast.histogram, slow.histogram), across_seeds,
+              fast.mean_intensity, slow.mean_intensity, slow2.mean_intensity);
+}
+
+TEST(SimParams, SpeckleKernelByName) {
+  sim::RadarSimParams p;
+  EXPECT_EQ(sim::to_json(p).at("speckle_kernel"), "vectorised");
+  p.speckle_kernel = sim::SpeckleKernel::kReference;
+  EXPECT_EQ(sim::sim_params_from_json(sim::to_json(p)).speckle_kernel,
+            sim::SpeckleKernel::kReference);
+  EXPECT_THROW(sim::sim_params_from_json({{"speckle_kernel", "fast"}}), std::invalid_argument);
+  EXPECT_THROW(sim::sim_params_from_json({{"speckle_kernel", 1}}), std::invalid_argument);
+}

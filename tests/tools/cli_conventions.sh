@@ -36,6 +36,11 @@ expect_rc 2 "malformed trajectory line" "$rall" evaluate --format rall --gt "$wo
 grep -q "bad.txt" "$work/err.txt" || { echo "FAIL: the error does not name bad.txt"; failures=$((failures + 1)); }
 expect_rc 2 "unknown sequence name" "$rall" dataset build no-such-sequence --data "$work" --out "$work/ds"
 expect_rc 2 "bad JSON" "$rall" check --baseline "$work/bad.json" --report "$work/bad.json"
+echo '{"speckle_kernel": "fast"}' > "$work/bad_sim.json"
+expect_rc 2 "simulator parameters out of their set" "$rall" simulate --map "$work/gt.txt" \
+  --poses "$work/gt.txt" --params "$work/bad_sim.json" --out "$work/sim"
+grep -q "bad_sim.json.*speckle_kernel" "$work/err.txt" ||
+  { echo "FAIL: the error does not name bad_sim.json and its key"; failures=$((failures + 1)); }
 expect_rc 2 "an image that is not one" \
   "$rall" embed --weights "$work/bad.safetensors" --scan "$work/gt.txt" --map "$work/gt.txt" --out "$work/e"
 

@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "rall/base/atomic_write.hpp"
+#include "rall/base/input_error.hpp"
 #include "rall/core/png_write.hpp"
 #include "rall/tools/provenance.hpp"
 #include "rall/tools/sim_vs_real.hpp"
@@ -15,11 +16,11 @@ namespace rall::tools {
 sim::RadarSimParams load_sim_params(const std::string& path) {
   if (path.empty()) return {};
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the simulator parameters");
+  if (!in) throw base::InputError(path + ": cannot open the simulator parameters");
   try {
     return sim::sim_params_from_json(nlohmann::json::parse(in));
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
+  } catch (const std::exception& e) {  // a parse error, or a key out of its range or set
+    throw base::InputError(path + ": " + e.what());
   }
 }
 

@@ -31,10 +31,10 @@ class Quantiser {
     for (std::size_t n = 1; n < kTableCounts; ++n) small_[n] = search(static_cast<double>(n));
   }
   uint8_t operator()(double counts) const {
-    const double n = std::floor(counts);
-    if (n < 1.0) return 0;
-    if (n < static_cast<double>(kTableCounts)) return small_[static_cast<std::size_t>(n)];
-    return search(n);
+    if (counts < 1.0) return 0;
+    // Truncation is floor for positive counts, without the libm call floor is on plain x86-64.
+    if (counts < static_cast<double>(kTableCounts)) return small_[static_cast<std::size_t>(counts)];
+    return search(std::floor(counts));
   }
 
  private:

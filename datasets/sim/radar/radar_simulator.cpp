@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "radar_quantiser.hpp"
+#include "speckle_field.hpp"
 
 #include "rall/base/random.hpp"
 
@@ -19,11 +20,6 @@ namespace {
 
 constexpr uint64_t kFrameStream = 10;
 constexpr double kSweepS = 0.25;  // one revolution at 4 Hz
-
-struct Deposit {
-  int bin;
-  float power;
-};
 
 double db_to_power(double db) {
   return std::pow(10.0, db / 10.0);
@@ -67,33 +63,31 @@ bool ray_hits_car(const core::Pose2& pose, double body_angle, const CarBox& car,
   return true;
 }
 
-double gamma_draw(base::Random& rng, double shape) {  // Marsaglia and Tsang, shape >= 1
-  const double d = shape - 1.0 / 3.0, c = 1.0 / std::sqrt(9.0 * d);
-  for (;;) {
-    double x, v;
-    do {
-      x = rng.normal();
-      v = 1.0 + c * x;
-    } while (v <= 0.0);
-    v = v * v * v;
-    const double u = rng.uniform();
-    if (std::log(1.0 - u) < 0.5 * x * x + d - d * v + d * std::log(v)) return d * v;
-  }
-}
-
-// Exponentially decaying sidelobes on both sides of every return, in O(bins).
+// Exponentially decaying sidelobes on both sides of every return, in O(bins). The two
+// recursions run along rows; eight rows at a time keep eight independent chains in flight.
 void add_range_sidelobes(cv::Mat& power, double gain, double decay_per_bin) {
-  std::vector<float> fwd(power.cols), bwd(power.cols);
-  for (int a = 0; a < power.rows; ++a) {
-    float* p = power.ptr<float>(a);
-    float acc = 0.0f;
-    for (int j = 0; j < power.cols; ++j)
-      fwd[j] = acc = static_cast<float>(acc * decay_per_bin) + p[j];
-    acc = 0.0f;
-    for (int j = power.cols - 1; j >= 0; --j)
-      bwd[j] = acc = static_cast<float>(acc * decay_per_bin) + p[j];
-    for (int j = 0; j < power.cols; ++j)
-      p[j] += static_cast<float>(gain * std::max(0.0f, fwd[j] + bwd[j] - 2 * p[j]));
+  constexpr int kRows = 8;
+  const int bins = power.cols;
+  std::vector<float> fwd(static_cast<std::size_t>(kRows) * bins), bwd(fwd.size());
+  for (int a0 = 0; a0 < power.rows; a0 += kRows) {
+    const int n = std::min(kRows, power.rows - a0);
+    float* p[kRows];
+    float acc[kRows];
+    for (int r = 0; r < n; ++r) p[r] = power.ptr<float>(a0 + r);
+    std::fill(acc, acc + kRows, 0.0f);
+    for (int j = 0; j < bins; ++j)
+      for (int r = 0; r < n; ++r)
+        fwd[r * bins + j] = acc[r] = static_cast<float>(acc[r] * decay_per_bin) + p[r][j];
+    std::fill(acc, acc + kRows, 0.0f);
+    for (int j = bins - 1; j >= 0; --j)
+      for (int r = 0; r < n; ++r)
+        bwd[r * bins + j] = acc[r] = static_cast<float>(acc[r] * decay_per_bin) + p[r][j];
+    for (int r = 0; r < n; ++r) {
+      const float* f = &fwd[r * bins];
+      const float* b = &bwd[r * bins];
+      for (int j = 0; j < bins; ++j)
+        p[r][j] += static_cast<float>(gain * std::max(0.0f, f[j] + b[j] - 2 * p[r][j]));
+    }
   }
 }
 
@@ -206,8 +200,16 @@ core::PolarScan RadarSimulator::render(int frame, const core::Pose2& pose, doubl
   for (double& w : beam) w /= beam_sum;  // an azimuth's weights sum to 1
 
   const std::vector<CarBox> cars = world_.cars_at(t_s, pose.x, pose.y, max_range + 10.0);
-  cv::Mat power = cv::Mat::zeros(n_az, bins, CV_32F);
-  std::vector<Deposit> deposits;
+  // A step's range bin is the same on every ray, so rays deposit into a raster of steps first,
+  // one contiguous (vectorised) row per azimuth, which is moved to bins once. Each bin holds at
+  // most one step when a step (half a map cell) is at least a bin, so then the sums, and bytes,
+  // are those of depositing into bins ray by ray; finer maps add one bin's steps in another order.
+  std::vector<int> step_bin;
+  for (int s = 0; s < steps && static_cast<int>((s + 0.5) * step / res_b) < bins; ++s)
+    step_bin.push_back(static_cast<int>((s + 0.5) * step / res_b));
+  const int binned_steps = static_cast<int>(step_bin.size());
+  cv::Mat by_step = cv::Mat::zeros(n_az, std::max(1, binned_steps), CV_32F);
+  std::vector<float> ray_power(steps);
   for (int k = 0; k < subrays; ++k) {
     const double azimuth = scan.azimuths_rad[0] + k * d_sub;
     const double body_angle = sign * azimuth;
@@ -218,9 +220,10 @@ core::PolarScan RadarSimulator::render(int frame, const core::Pose2& pose, doubl
       double r_in, r_out;
       if (ray_hits_car(pose, body_angle, car, &r_in, &r_out)) car_spans.emplace_back(r_in, r_out);
     }
-    deposits.clear();
     double transmitted = 1.0;
-    for (int s = 0; s < steps && transmitted > 1e-7; ++s) {
+    int traced = 0;
+    for (; traced < steps && transmitted > 1e-7; ++traced) {
+      const int s = traced;
       const double r = (s + 0.5) * step;
       const int col = static_cast<int>(std::floor(g.col0 + r * g.dcol));
       const int row = static_cast<int>(std::floor(g.row0 + r * g.drow));
@@ -247,20 +250,25 @@ core::PolarScan RadarSimulator::render(int frame, const core::Pose2& pose, doubl
         reflect = p.vegetation_reflectivity;
         tau = tau_vegetation;
       }
-      deposits.push_back({static_cast<int>(r / res_b),
-                          static_cast<float>(transmitted * reflect * attenuation[s])});
+      ray_power[s] = static_cast<float>(transmitted * reflect * attenuation[s]);
       transmitted *= tau;
     }
     // Azimuth a's beam centre is ray a * S; ray k feeds the azimuths within the beam's reach.
     const int S = p.subrays_per_azimuth;
+    const int deposited = std::min(traced, binned_steps);
     for (int a_raw = floor_div(k - reach, S); a_raw * S <= k + reach; ++a_raw) {
       const int w = k - a_raw * S;
       if (w > reach) continue;
       const float weight = static_cast<float>(beam[w + reach]);
-      float* out = power.ptr<float>(((a_raw % n_az) + n_az) % n_az);
-      for (const Deposit& d : deposits)
-        if (d.bin < bins) out[d.bin] += weight * d.power;
+      float* out = by_step.ptr<float>(((a_raw % n_az) + n_az) % n_az);
+      for (int s = 0; s < deposited; ++s) out[s] += weight * ray_power[s];
     }
+  }
+  cv::Mat power = cv::Mat::zeros(n_az, bins, CV_32F);
+  for (int a = 0; a < n_az; ++a) {
+    const float* in = by_step.ptr<float>(a);
+    float* out = power.ptr<float>(a);
+    for (int s = 0; s < binned_steps; ++s) out[step_bin[s]] += in[s];
   }
 
   add_azimuth_pedestal(
@@ -290,22 +298,9 @@ core::PolarScan RadarSimulator::render(int frame, const core::Pose2& pose, doubl
   }
 
   // Speckle and thermal noise as one complex field, then the range PSF.
-  const double noise = db_to_power(p.noise_floor_db);
-  cv::Mat re(n_az, bins, CV_32F), im(n_az, bins, CV_32F);
-  for (int a = 0; a < n_az; ++a) {
-    const float* pw = power.ptr<float>(a);
-    float* pr = re.ptr<float>(a);
-    float* pi = im.ptr<float>(a);
-    for (int j = 0; j < bins; ++j) {
-      double signal = pw[j];
-      if (p.speckle_looks != 1.0) signal *= gamma_draw(rng, p.speckle_looks) / p.speckle_looks;
-      const double sigma = std::sqrt(0.5 * (signal + noise));
-      const double radius = std::sqrt(-2.0 * std::log(1.0 - rng.uniform()));
-      const double phase = 2.0 * M_PI * rng.uniform();
-      pr[j] = static_cast<float>(sigma * radius * std::cos(phase));
-      pi[j] = static_cast<float>(sigma * radius * std::sin(phase));
-    }
-  }
+  cv::Mat re, im;
+  detail::draw_speckle_field(power, db_to_power(p.noise_floor_db), p.speckle_looks,
+                             p.speckle_kernel, rng, &re, &im);
   const double sigma_bins = p.range_psf_sigma_m / res_b;
   const int ksize = 2 * static_cast<int>(std::ceil(3.0 * sigma_bins)) + 1;
   const double sigma_az = p.azimuth_psf_sigma_deg * M_PI / 180.0 / d_az;

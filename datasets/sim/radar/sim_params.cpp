@@ -120,6 +120,7 @@ nlohmann::json to_json(const RadarSimParams& p) {
   for (const Field& f : fields()) j[f.key] = p.*f.member;
   j["subrays_per_azimuth"] = p.subrays_per_azimuth;
   j["saturation_level"] = p.saturation_level;
+  j["speckle_kernel"] = p.speckle_kernel == SpeckleKernel::kReference ? "reference" : "vectorised";
   return j;
 }
 
@@ -131,6 +132,14 @@ RadarSimParams sim_params_from_json(const nlohmann::json& json) {
       if (!value.is_number_integer()) fail(key, "must be an integer");
       (key == "subrays_per_azimuth" ? p.subrays_per_azimuth : p.saturation_level) =
           value.get<int>();
+      continue;
+    }
+    if (key == "speckle_kernel") {
+      if (value == "vectorised" || value == "reference")
+        p.speckle_kernel =
+            value == "reference" ? SpeckleKernel::kReference : SpeckleKernel::kVectorised;
+      else
+        fail(key, "must be \"vectorised\" or \"reference\"");
       continue;
     }
     const Field* field = nullptr;

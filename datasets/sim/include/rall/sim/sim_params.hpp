@@ -8,6 +8,12 @@
 
 namespace rall::sim {
 
+// How the speckle's complex Gaussian field is drawn: the same distribution, not the same bytes.
+enum class SpeckleKernel {
+  kVectorised,  // "vectorised": a row at a time in float (Eigen's vectorised log, sin, cos)
+  kReference,   // "reference": per bin in double through libm, the bytes before 2026-12-18
+};
+
 struct RadarSimParams {
   // Beam: a Gaussian main lobe across azimuth, plus a flat sidelobe pedestal.
   double beam_width_deg = 1.56;  // main-lobe FWHM
@@ -39,6 +45,7 @@ struct RadarSimParams {
   double car_transmission = 0.05;
   double ground_clutter_db = -92.5;  // diffuse return of free space, per metre of range
   double speckle_looks = 1.0;        // 1: exponential power (fully developed speckle)
+  SpeckleKernel speckle_kernel = SpeckleKernel::kVectorised;
   // Multipath: a copy of each ray's strong returns, further out.
   double ghost_db = -15.0;
   double ghost_extra_range_min_m = 2.0;
