@@ -103,6 +103,13 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
                     "from training.json beside them)");
   track->add_option("--threads", tr->threads, "Torch threads")->capture_default_str();
   add_precision_option(track, tr->precision);
+  track
+      ->add_option("--pipeline", tr->pipeline,
+                   "overlap: the next frame's read, odometry and scan image on a second thread "
+                   "while this one is measured | sequential | auto: overlap when a core is left "
+                   "beside --threads (the same record either way)")
+      ->check(CLI::IsMember({"auto", "overlap", "sequential"}))
+      ->capture_default_str();
   track->add_option("--particles", tr->particles, "MCL particles")->capture_default_str();
   track->add_option("--seed", tr->seed, "MCL seed")->capture_default_str();
   track->add_option("--odom-sigma-m", tr->odom_sigma_m, "Sigma_m per step, x and y [m]")

@@ -156,13 +156,17 @@ class BlockMapSource : public TrackingSource {
   ModelConfig config_;
 };
 
-}  // namespace
+// Throws when asked for frame 6.
+class FailingSource : public BlockMapSource {
+ public:
+  using BlockMapSource::BlockMapSource;
+  PolarScan scan(int frame) override {
+    if (frame == 6) throw std::runtime_error("frame 6 is unreadable");
+    return BlockMapSource::scan(frame);
+  }
+};
 
-TEST(TrackSequence, RecordsEveryFrameAndRecoversFromTheKidnappingItIsAskedFor) {
-  const BlockMap m;
-  const ModelConfig c = tracking_config();
-  const auto mad = make_mad_measurement(c, 1);
-  BlockMapSource source(m, c);
+TrackSequenceOptions kidnapped_run() {
   TrackSequenceOptions options;
   options.first_frame = 2;
   options.end_frame = 26;
@@ -170,7 +174,17 @@ TEST(TrackSequence, RecordsEveryFrameAndRecoversFromTheKidnappingItIsAskedFor) {
   options.tracker.lost_std_fraction = 0.8;
   options.kidnap_frame = 10;
   options.kidnap = {15.0, 0.0, 10.0 * kDeg};
-  const TrackRecord r = track_sequence(options, source, mad.get(), nullptr);
+  return options;
+}
+
+}  // namespace
+
+TEST(TrackSequence, RecordsEveryFrameAndRecoversFromTheKidnappingItIsAskedFor) {
+  const BlockMap m;
+  const ModelConfig c = tracking_config();
+  const auto mad = make_mad_measurement(c, 1);
+  BlockMapSource source(m, c);
+  const TrackRecord r = track_sequence(kidnapped_run(), source, mad.get(), nullptr);
   ASSERT_EQ(r.estimates.size(), 24u);
   ASSERT_EQ(r.covariances.size(), 24u);
   ASSERT_EQ(r.timings.size(), 24u);
@@ -201,4 +215,48 @@ TEST(TrackSequence, OdometryAloneIsTheRecordedStepsComposed) {
     EXPECT_NEAR(r.estimates[f].theta, dead_reckoned.theta, 1e-12) << f;
   }
   EXPECT_THROW(odometry_source_from_name("gps"), std::invalid_argument);
+}
+
+TEST(TrackSequence, OverlappedFramesGiveTheSequentialRecordBitForBit) {
+  const BlockMap m;
+  const ModelConfig c = tracking_config();
+  const auto mad = make_mad_measurement(c, 1);
+  BlockMapSource source(m, c);
+  TrackSequenceOptions options = kidnapped_run();
+  options.pipelining = FramePipelining::kSequential;
+  const TrackRecord a = track_sequence(options, source, mad.get(), nullptr);
+  options.pipelining = FramePipelining::kOverlapped;
+  const TrackRecord b = track_sequence(options, source, mad.get(), nullptr);
+  ASSERT_EQ(a.estimates.size(), b.estimates.size());
+  for (std::size_t k = 0; k < a.estimates.size(); ++k) {
+    EXPECT_EQ(a.estimates[k].x, b.estimates[k].x) << k;
+    EXPECT_EQ(a.estimates[k].y, b.estimates[k].y) << k;
+    EXPECT_EQ(a.estimates[k].theta, b.estimates[k].theta) << k;
+    EXPECT_EQ(a.covariances[k], b.covariances[k]) << k;
+    EXPECT_GT(b.timings[k].wall_ms, 0.0) << k;
+  }
+  EXPECT_EQ(a.nis, b.nis);
+  EXPECT_EQ(a.recoveries, b.recoveries);
+  EXPECT_FALSE(b.recoveries.empty());
+  EXPECT_EQ(frame_pipelining_from_name("overlap", 2), FramePipelining::kOverlapped);
+  EXPECT_EQ(frame_pipelining_from_name("sequential", 1), FramePipelining::kSequential);
+  EXPECT_EQ(frame_pipelining_from_name("auto", 1 << 20), FramePipelining::kSequential);
+  EXPECT_THROW(frame_pipelining_from_name("parallel", 1), std::invalid_argument);
+}
+
+TEST(TrackSequence, AFrameThatFailsOnTheSecondThreadFailsTheRun) {
+  const BlockMap m;
+  const ModelConfig c = tracking_config();
+  const auto mad = make_mad_measurement(c, 1);
+  FailingSource source(m, c);
+  for (FramePipelining p : {FramePipelining::kSequential, FramePipelining::kOverlapped}) {
+    TrackSequenceOptions options = kidnapped_run();
+    options.pipelining = p;
+    try {
+      track_sequence(options, source, mad.get(), nullptr);
+      ADD_FAILURE() << "no exception";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "frame 6 is unreadable");
+    }
+  }
 }

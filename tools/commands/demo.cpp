@@ -146,6 +146,12 @@ int run_demo(const DemoArgs& args) {
               ate.value("trans_rmse_m", 0.0), ate.value("trans_median_m", 0.0),
               ate.value("rot_rmse_deg", 0.0),
               report["tracking"].value("diverged", false) ? " (diverged)" : "");
+  const nlohmann::json& timing = report["tracking"]["timing_ms_per_frame"];
+  std::printf(
+      "localization speed: %.1f ms a frame in its stages (%.1f Hz), %.1f ms elapsed "
+      "(%.1f Hz, radar reads included) on %d threads\n",
+      timing.value("total", 0.0), timing.value("hz", 0.0), timing.value("wall", 0.0),
+      timing.value("wall_hz", 0.0), args.threads);
   const double s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   std::printf("wrote %s, %s, world/, sequence/, track/ in %.0f s (radar_source: simulated)\n",

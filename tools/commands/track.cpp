@@ -90,6 +90,7 @@ nlohmann::json track_and_report(const TrackArgs& args) {
   options.first_frame = first;
   options.end_frame = end;
   options.odometry = odometry_source;
+  options.pipelining = core::frame_pipelining_from_name(args.pipeline, args.threads);
   options.tracker.filter = filter;
   options.tracker.step_covariance = step_covariance(args);
   options.tracker.particles.particles = args.particles;
@@ -113,6 +114,7 @@ nlohmann::json track_and_report(const TrackArgs& args) {
   method.odometry = args.odometry;
   method.particles = filter == core::TrackingFilter::kParticle ? args.particles : 0;
   method.threads = args.threads;
+  method.pipeline = core::frame_pipelining_name(options.pipelining);
   method.precision = network ? core::precision_name(precision) : "";
   method.odom_sigma_m = args.odom_sigma_m;
   method.odom_sigma_deg = args.odom_sigma_deg;

@@ -60,7 +60,10 @@ nlohmann::json timing_summary(const std::vector<core::FrameTiming>& t) {
     for (const core::FrameTiming& f : t) s += field(f);
     return t.empty() ? 0.0 : s / t.size();
   };
+  // total: the stages' sum (io excluded), as the paper's timing table counts; wall: the loop's
+  // elapsed time per frame, io included, less what overlapped (core::FramePipelining).
   const double total = mean_of([](const core::FrameTiming& f) { return f.pipeline_ms(); });
+  const double wall = mean_of([](const core::FrameTiming& f) { return f.wall_ms; });
   return {{"odometry", mean_of([](const core::FrameTiming& f) { return f.odometry_ms; })},
           {"inputs", mean_of([](const core::FrameTiming& f) { return f.inputs_ms; })},
           {"measurement", mean_of([](const core::FrameTiming& f) { return f.measurement_ms; })},
@@ -68,7 +71,9 @@ nlohmann::json timing_summary(const std::vector<core::FrameTiming>& t) {
           {"search", mean_of([](const core::FrameTiming& f) { return f.search_ms; })},
           {"total", total},
           {"io_excluded", mean_of([](const core::FrameTiming& f) { return f.io_ms; })},
-          {"hz", total > 0 ? 1000.0 / total : 0.0}};
+          {"hz", total > 0 ? 1000.0 / total : 0.0},
+          {"wall", wall},
+          {"wall_hz", wall > 0 ? 1000.0 / wall : 0.0}};
 }
 
 nlohmann::json nis_summary(const std::vector<double>& nis) {
@@ -89,11 +94,11 @@ nlohmann::json nis_summary(const std::vector<double>& nis) {
 
 void write_timings_csv(const fs::path& path, const std::vector<core::FrameTiming>& t, int first) {
   std::ostringstream s;
-  s << "frame,io_ms,odometry_ms,inputs_ms,measurement_ms,filter_ms,search_ms,pipeline_ms\n";
+  s << "frame,io_ms,odometry_ms,inputs_ms,measurement_ms,filter_ms,search_ms,pipeline_ms,wall_ms\n";
   for (std::size_t i = 0; i < t.size(); ++i)
     s << first + static_cast<int>(i) << "," << t[i].io_ms << "," << t[i].odometry_ms << ","
       << t[i].inputs_ms << "," << t[i].measurement_ms << "," << t[i].filter_ms << ","
-      << t[i].search_ms << "," << t[i].pipeline_ms() << "\n";
+      << t[i].search_ms << "," << t[i].pipeline_ms() << "," << t[i].wall_ms << "\n";
   base::write_text_atomically(path, s.str());
 }
 
@@ -172,6 +177,7 @@ nlohmann::json write_track_outputs(const fs::path& out, const SequenceInputs& in
                       {"odometry", method.odometry},
                       {"particles", method.particles},
                       {"threads", method.threads},
+                      {"pipeline", method.pipeline},
                       {"precision", method.precision},
                       {"odom_sigma_m", method.odom_sigma_m},
                       {"odom_sigma_deg", method.odom_sigma_deg},
@@ -193,7 +199,8 @@ nlohmann::json write_track_outputs(const fs::path& out, const SequenceInputs& in
             << ": ATE RMSE " << report["ate"]["trans_rmse_m"].get<double>() << " m, "
             << report["ate"]["rot_rmse_deg"].get<double>() << " deg"
             << (div["diverged"].get<bool>() ? " (DIVERGED)" : "") << ", "
-            << report["timing_ms_per_frame"]["total"].get<double>() << " ms/frame -> "
+            << report["timing_ms_per_frame"]["total"].get<double>() << " ms/frame ("
+            << report["timing_ms_per_frame"]["wall"].get<double>() << " elapsed) -> "
             << (out / "report.json").string() << " (radar_source: " << d.radar_source << ")\n";
   return report;
 }

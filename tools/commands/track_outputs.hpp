@@ -21,6 +21,7 @@ struct TrackMethod {
   std::string filter, measurement, training, label, odometry, weights;
   int particles = 0;
   int threads = 0;        // torch threads of the measurement
+  std::string pipeline;   // sequential | overlap
   std::string precision;  // of the network measurement (fp32 | bf16); "" without one
   bool recovery = false;
   double odom_sigma_m = 0, odom_sigma_deg = 0;

@@ -3,7 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <stdexcept>
+#include <thread>
 
 #include "rall/core/odometry/radar_odometry.hpp"
 
@@ -17,7 +19,64 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
+// What a frame needs before the filter: the sweep, the odometry step into it and the model's
+// scan image. Frames must be prepared in order (the odometry keeps the previous sweep).
+struct PreparedFrame {
+  PolarScan polar;
+  std::optional<Pose2> step;
+  cv::Mat scan_image;
+  double io_ms = 0, odometry_ms = 0, scan_ms = 0;
+};
+
+class FramePreparer {
+ public:
+  FramePreparer(const TrackSequenceOptions& options, TrackingSource& source)
+      : source_(source),
+        first_(options.first_frame),
+        icp_(options.odometry == OdometrySource::kIcp),
+        measuring_(options.tracker.filter != TrackingFilter::kOdometryOnly) {}
+
+  PreparedFrame operator()(int i) {
+    PreparedFrame f;
+    auto t0 = Clock::now();
+    if (icp_ || measuring_) f.polar = source_.scan(i);
+    f.io_ms = ms_since(t0);
+    t0 = Clock::now();
+    if (icp_) {
+      const OdometryStep o = odometry_.process(f.polar);
+      if (i > first_) f.step = o.step;
+    } else if (i > first_) {
+      f.step = source_.recorded_step(i);
+    }
+    f.odometry_ms = ms_since(t0);
+    t0 = Clock::now();
+    if (measuring_) f.scan_image = source_.model_scan(f.polar);
+    f.scan_ms = ms_since(t0);
+    return f;
+  }
+
+ private:
+  TrackingSource& source_;
+  int first_;
+  bool icp_, measuring_;
+  RadarOdometry odometry_;
+};
+
 }  // namespace
+
+FramePipelining frame_pipelining_from_name(const std::string& name, int measurement_threads) {
+  if (name == "sequential") return FramePipelining::kSequential;
+  if (name == "overlap") return FramePipelining::kOverlapped;
+  if (name == "auto")
+    return static_cast<int>(std::thread::hardware_concurrency()) > measurement_threads
+               ? FramePipelining::kOverlapped
+               : FramePipelining::kSequential;
+  throw std::invalid_argument("--pipeline must be auto, sequential or overlap");
+}
+
+const char* frame_pipelining_name(FramePipelining pipelining) {
+  return pipelining == FramePipelining::kOverlapped ? "overlap" : "sequential";
+}
 
 OdometrySource odometry_source_from_name(const std::string& name) {
   if (name == "icp") return OdometrySource::kIcp;
@@ -28,40 +87,38 @@ OdometrySource odometry_source_from_name(const std::string& name) {
 TrackRecord track_sequence(const TrackSequenceOptions& options, TrackingSource& source,
                            MeasurementModel* model, Progress* progress) {
   const int first = options.first_frame, end = options.end_frame;
-  const bool icp = options.odometry == OdometrySource::kIcp;
-  const bool measuring = options.tracker.filter != TrackingFilter::kOdometryOnly;
-  RadarOdometry odometry;
+  const bool overlapped = options.pipelining == FramePipelining::kOverlapped;
+  FramePreparer prepare(options, source);
   PoseTracker tracker(options.tracker, model,
                       [&source](const Pose2& p) { return source.map_crop(p); });
   tracker.initialize(source.ground_truth(first));
+  auto prepare_on_second_thread = [&prepare](int i) {
+    return std::async(std::launch::async, [&prepare, i] { return prepare(i); });
+  };
 
   TrackRecord record;
+  std::future<PreparedFrame> next;
+  if (overlapped && first < end) next = prepare_on_second_thread(first);
+  auto frame_start = Clock::now();
   for (int i = first; i < end; ++i) {
+    PreparedFrame frame = overlapped ? next.get() : prepare(i);
+    if (overlapped && i + 1 < end) next = prepare_on_second_thread(i + 1);
     FrameTiming timing;
-    auto t0 = Clock::now();
-    const PolarScan polar = icp || measuring ? source.scan(i) : PolarScan{};
-    timing.io_ms = ms_since(t0);
-
-    t0 = Clock::now();
-    std::optional<Pose2> step;
-    if (icp) {
-      const OdometryStep o = odometry.process(polar);
-      if (i > first) step = o.step;
-    } else if (i > first) {
-      step = source.recorded_step(i);
-    }
-    timing.odometry_ms = ms_since(t0);
+    timing.io_ms = frame.io_ms;
+    timing.odometry_ms = frame.odometry_ms;
 
     if (options.kidnap_frame == i) {
       const Pose2 from =
           record.estimates.empty() ? source.ground_truth(i) : record.estimates.back();
       tracker.kidnap(compose(from, options.kidnap));
     }
-    const TrackerStep r = tracker.process(step, [&] { return source.model_scan(polar); });
-    timing.inputs_ms = r.inputs_ms;
+    const TrackerStep r = tracker.process(frame.step, [&frame] { return frame.scan_image; });
+    timing.inputs_ms = frame.scan_ms + r.inputs_ms;
     timing.measurement_ms = r.measurement_ms;
     timing.filter_ms = r.filter_ms;
     timing.search_ms = r.search_ms;
+    timing.wall_ms = ms_since(frame_start);
+    frame_start = Clock::now();
     if (r.nis) record.nis.push_back(*r.nis);
     if (r.recovered) record.recoveries.push_back(i);
     record.estimates.push_back(r.estimate);

@@ -39,6 +39,19 @@ enum class OdometrySource {
 // Throws std::invalid_argument naming the expected names.
 OdometrySource odometry_source_from_name(const std::string& name);
 
+// The odometry and the scan side of the inputs do not depend on the filter, so frame k + 1's can
+// be made while frame k is measured; the map crop waits for frame k's estimate. Both give the
+// same record, bit for bit.
+enum class FramePipelining {
+  kSequential,  // "sequential": read, odometry, scan image, then the measurement, frame by frame
+  kOverlapped,  // "overlap": the next frame's read, odometry and scan image on a second thread
+};
+// "auto" overlaps only where a core is left beside the measurement's threads: on a 2-core
+// machine with 2 torch threads the second thread slows the map crop and the network by about as
+// much as it hides (results/bench/track_pipeline.md).
+FramePipelining frame_pipelining_from_name(const std::string& name, int measurement_threads);
+const char* frame_pipelining_name(FramePipelining pipelining);
+
 struct FrameTiming {
   double io_ms = 0;           // reading (or rendering) the radar frame: not part of the pipeline
   double odometry_ms = 0;     // ICP radar odometry
@@ -46,6 +59,9 @@ struct FrameTiming {
   double measurement_ms = 0;  // the measurement model (networks or MAD)
   double filter_ms = 0;       // predict + update
   double search_ms = 0;       // large-offset search of a recovery (0 on most frames)
+  // The loop's elapsed time for this frame, from the previous frame's estimate to this one's:
+  // everything above, io included, less what ran on the second thread while the loop measured.
+  double wall_ms = 0;
   double pipeline_ms() const {
     return odometry_ms + inputs_ms + measurement_ms + filter_ms + search_ms;
   }
@@ -62,13 +78,16 @@ struct TrackRecord {
 struct TrackSequenceOptions {
   int first_frame = 0, end_frame = 0;  // frames [first, end); the filter starts at first's GT
   OdometrySource odometry = OdometrySource::kIcp;
+  FramePipelining pipelining = FramePipelining::kSequential;
   PoseTrackerParams tracker;
   // At this frame the state jumps by `kidnap` in the last estimate's body frame (-1: never).
   int kidnap_frame = -1;
   Pose2 kidnap;
 };
 
-// `model` may be null for the odometry-only filter; `progress` may be null.
+// `model` may be null for the odometry-only filter; `progress` may be null. With kOverlapped,
+// source.scan, recorded_step and model_scan run on a second thread, one call at a time, while
+// ground_truth and map_crop run on the caller's; an exception from either thread is rethrown.
 TrackRecord track_sequence(const TrackSequenceOptions& options, TrackingSource& source,
                            MeasurementModel* model, Progress* progress);
 
