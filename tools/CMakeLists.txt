@@ -62,6 +62,7 @@ add_executable(rall
   commands/demo.cpp
   commands/embed.cpp
   commands/evaluate.cpp
+  commands/dataset_pose_files.cpp
   commands/evaluate_plots.cpp
   commands/convert.cpp
   commands/radar_to_cart.cpp

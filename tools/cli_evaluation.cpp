@@ -15,8 +15,14 @@ std::vector<RegisteredCommand> register_evaluation_commands(CLI::App& app) {
   evaluate->add_option("--est", ev->est, "Estimated trajectory")
       ->required()
       ->check(CLI::ExistingFile);
-  evaluate->add_option("--format", ev->format, "rall | rall-rel | kitti | tum (default: detect)");
+  evaluate->add_option("--format", ev->format,
+                       "rall | rall-rel | kitti | tum | robotcar-ro (RobotCar radar_odometry.csv) "
+                       "| mulran-global (MulRan global_pose.csv) (default: detect)");
   evaluate->add_option("--gt-format", ev->gt_format, "GT format when it differs from --format");
+  evaluate
+      ->add_option("--gt-start", ev->gt_start,
+                   "X Y THETA_DEG: the map pose of a robotcar-ro GT's first scan (default 0 0 0)")
+      ->expected(3);
   evaluate->add_option("--cov", ev->cov, "Per-frame covariances (9 numbers per line)")
       ->check(CLI::ExistingFile);
   evaluate->add_option("--align", ev->align, "ATE alignment: none | first | se2 | se3 | sim3")
@@ -59,8 +65,10 @@ std::vector<RegisteredCommand> register_evaluation_commands(CLI::App& app) {
   auto cv = std::make_shared<ConvertArgs>();
   auto* convert = app.add_subcommand("convert", "Convert a trajectory between formats");
   convert->add_option("--in", cv->in, "Input trajectory")->required()->check(CLI::ExistingFile);
-  convert->add_option("--from", cv->from, "rall | rall-rel | kitti | tum (default: detect)")
-      ->check(CLI::IsMember({"rall", "rall-rel", "kitti", "tum"}));
+  convert
+      ->add_option("--from", cv->from,
+                   "rall | rall-rel | kitti | tum | robotcar-ro | mulran-global (default: detect)")
+      ->check(CLI::IsMember({"rall", "rall-rel", "kitti", "tum", "robotcar-ro", "mulran-global"}));
   convert->add_option("--to", cv->to, "rall | rall-rel | kitti | tum")
       ->required()
       ->check(CLI::IsMember({"rall", "rall-rel", "kitti", "tum"}));
@@ -70,7 +78,9 @@ std::vector<RegisteredCommand> register_evaluation_commands(CLI::App& app) {
   convert->add_option("--stamps-unit", cv->stamps_unit, "s | ms | us | ns")
       ->check(CLI::IsMember({"s", "ms", "us", "ns"}))
       ->capture_default_str();
-  convert->add_option("--start", cv->start, "X Y THETA_DEG where rall-rel steps begin")
+  convert
+      ->add_option("--start", cv->start,
+                   "X Y THETA_DEG where rall-rel steps (or robotcar-ro's first scan) begin")
       ->expected(3)
       ->capture_default_str();
 

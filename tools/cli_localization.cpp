@@ -105,10 +105,9 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
   add_precision_option(track, tr->precision);
   track
       ->add_option("--pipeline", tr->pipeline,
-                   "overlap: the next frame's read, odometry and scan image on a second thread "
-                   "while this one is measured | sequential | auto: overlap when a core is left "
-                   "beside --threads (the same record either way)")
-      ->check(CLI::IsMember({"auto", "overlap", "sequential"}))
+                   "sequential | overlap: the next frame's read, odometry and scan image on a "
+                   "second thread while this one is measured (the same record either way)")
+      ->check(CLI::IsMember({"overlap", "sequential"}))
       ->capture_default_str();
   track->add_option("--particles", tr->particles, "MCL particles")->capture_default_str();
   track->add_option("--seed", tr->seed, "MCL seed")->capture_default_str();

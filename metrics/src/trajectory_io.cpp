@@ -186,7 +186,11 @@ void write_trajectory(const std::filesystem::path& path, const Trajectory& traje
         const Eigen::Quaterniond q(p.linear());
         const double stamp =
             trajectory.stamps_s.empty() ? static_cast<double>(i) : trajectory.stamps_s[i];
-        append_numbers(out, {stamp, t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()});
+        // Fixed to the nanosecond: 15 significant digits would keep only 10 us of an epoch stamp.
+        char buffer[40];
+        out.append(buffer,
+                   static_cast<std::size_t>(std::snprintf(buffer, sizeof buffer, "%.9f ", stamp)));
+        append_numbers(out, {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()});
         break;
       }
       case TrajectoryFormat::kRallRel: {

@@ -238,10 +238,9 @@ TEST(TrackSequence, OverlappedFramesGiveTheSequentialRecordBitForBit) {
   EXPECT_EQ(a.nis, b.nis);
   EXPECT_EQ(a.recoveries, b.recoveries);
   EXPECT_FALSE(b.recoveries.empty());
-  EXPECT_EQ(frame_pipelining_from_name("overlap", 2), FramePipelining::kOverlapped);
-  EXPECT_EQ(frame_pipelining_from_name("sequential", 1), FramePipelining::kSequential);
-  EXPECT_EQ(frame_pipelining_from_name("auto", 1 << 20), FramePipelining::kSequential);
-  EXPECT_THROW(frame_pipelining_from_name("parallel", 1), std::invalid_argument);
+  EXPECT_EQ(frame_pipelining_from_name("overlap"), FramePipelining::kOverlapped);
+  EXPECT_EQ(frame_pipelining_from_name("sequential"), FramePipelining::kSequential);
+  EXPECT_THROW(frame_pipelining_from_name("parallel"), std::invalid_argument);
 }
 
 TEST(TrackSequence, AFrameThatFailsOnTheSecondThreadFailsTheRun) {

@@ -48,6 +48,12 @@ add_test(NAME real_radar_regression
                  ${RALL_SHARED_DATA_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/real_radar)
 set_tests_properties(real_radar_regression PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 
+# rall evaluate / convert on RobotCar radar_odometry.csv and MulRan global_pose.csv.
+add_test(NAME dataset_pose_files
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dataset_pose_files.sh $<TARGET_FILE:rall>
+                 ${RALL_SHARED_DATA_DIR} ${CMAKE_BINARY_DIR}/dataset_pose_files)
+set_tests_properties(dataset_pose_files PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
 # rall reproduce plan: profiles, stages, the finished-job rule, Slurm scripts.
 rall_add_test(test_reproduce test_reproduce_plan.cpp test_paper_tables.cpp LIBS rall_tools_lib)
 

@@ -60,7 +60,7 @@ printf '1 0 0.1\n1 0 0.1\n1 0 0.1\n' > "$work/steps.txt"
 printf '100\n200\n300\n400\n' > "$work/stamps_ms.txt"
 expect_rc 0 "convert rall-rel -> tum" "$rall" convert --in "$work/steps.txt" --from rall-rel --to tum \
   --stamps "$work/stamps_ms.txt" --stamps-unit ms --start 5 0 90 --out "$work/steps.tum"
-head -1 "$work/steps.tum" | grep -q '^0.1 5 0 0 ' || { echo "FAIL: convert's first TUM line"; failures=$((failures + 1)); }
+head -1 "$work/steps.tum" | grep -q '^0.100000000 5 0 0 ' || { echo "FAIL: convert's first TUM line"; failures=$((failures + 1)); }
 expect_rc 0 "convert tum -> rall-rel" "$rall" convert --in "$work/steps.tum" --to rall-rel --out "$work/steps_back.txt"
 paste "$work/steps.txt" "$work/steps_back.txt" | awk '{ for (k = 1; k <= 3; ++k) if ((d = $k - $(k + 3)) > 1e-9 || d < -1e-9) bad = 1 } END { exit bad }' ||
   { echo "FAIL: convert round trip"; failures=$((failures + 1)); }

@@ -15,6 +15,7 @@ struct EvaluateArgs {
   std::string gt_stamps, est_stamps;  // stamps for formats without them (first column per line)
   std::string stamps_unit = "s";      // of the stamps files: s | ms | us | ns
   double t_max_diff_s = 0.125, t_offset_s = 0.0;
+  std::vector<double> gt_start = {0.0, 0.0, 0.0};  // x y theta_deg of robotcar-ro's first scan
   double rpe_delta = 1.0;
   std::string rpe_unit = "frames";
   bool rpe_all_pairs = false;

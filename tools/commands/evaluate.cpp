@@ -1,7 +1,10 @@
 #include <cstdio>
 #include <iostream>
 
+#include <cmath>
+
 #include "commands.hpp"
+#include "commands/dataset_pose_files.hpp"
 #include "evaluate_plots.hpp"
 #include "rall/base/atomic_write.hpp"
 #include "rall/base/input_error.hpp"
@@ -59,19 +62,33 @@ nlohmann::json pair_poses(metrics::Trajectory& gt, metrics::Trajectory& est,
 }  // namespace
 
 int run_evaluate(const EvaluateArgs& args) {
-  const TrajectoryFormat est_format = resolve_format(args.format, args.est);
-  const std::string gt_requested = !args.gt_format.empty()                    ? args.gt_format
-                                   : est_format == TrajectoryFormat::kRallRel ? std::string()
-                                                                              : args.format;
-  const TrajectoryFormat gt_format = resolve_format(gt_requested, args.gt);
+  // The datasets' pose files first (dataset_pose_files.hpp), then metrics' formats.
+  const std::optional<DatasetPoseFile> est_file = dataset_pose_file(args.format);
+  const TrajectoryFormat est_format =
+      est_file ? TrajectoryFormat::kTum : resolve_format(args.format, args.est);
+  const bool est_relative = !est_file && est_format == TrajectoryFormat::kRallRel;
+  const std::string gt_requested = !args.gt_format.empty() ? args.gt_format
+                                   : est_relative          ? std::string()
+                                                           : args.format;
+  const std::optional<DatasetPoseFile> gt_file = dataset_pose_file(gt_requested);
+  const TrajectoryFormat gt_format =
+      gt_file ? TrajectoryFormat::kTum : resolve_format(gt_requested, args.gt);
   if (gt_format == TrajectoryFormat::kRallRel) {
-    throw std::invalid_argument("GT must be absolute poses; pass --gt-format rall, kitti or tum");
+    throw std::invalid_argument(
+        "GT must be absolute poses; pass --gt-format rall, kitti, tum, mulran-global or "
+        "robotcar-ro (with --gt-start)");
   }
-  metrics::Trajectory gt = metrics::read_trajectory(args.gt, gt_format);
+  const core::Pose2 gt_start{args.gt_start[0], args.gt_start[1], args.gt_start[2] * M_PI / 180.0};
+  metrics::Trajectory gt = gt_file ? read_dataset_pose_file(args.gt, *gt_file, gt_start)
+                                   : metrics::read_trajectory(args.gt, gt_format);
+  if (gt.poses.empty()) throw base::InputError(args.gt + ": no poses");
+  const metrics::Pose3& gt_first = gt.poses.front();
+  const core::Pose2 est_start{gt_first.translation().x(), gt_first.translation().y(),
+                              metrics::yaw_of(gt_first)};
   metrics::Trajectory est =
-      est_format == TrajectoryFormat::kRallRel
-          ? metrics::integrate_odometry(gt.poses.front(), metrics::read_odometry_steps(args.est))
-          : metrics::read_trajectory(args.est, est_format);
+      est_file       ? read_dataset_pose_file(args.est, *est_file, est_start)
+      : est_relative ? metrics::integrate_odometry(gt_first, metrics::read_odometry_steps(args.est))
+                     : metrics::read_trajectory(args.est, est_format);
 
   const double scale = metrics::seconds_per_stamp_unit(args.stamps_unit);
   if (!args.gt_stamps.empty()) metrics::attach_stamps(gt, args.gt_stamps, scale);
@@ -110,8 +127,12 @@ int run_evaluate(const EvaluateArgs& args) {
   options.rpe = {args.rpe_delta, metrics::parse_rpe_unit(args.rpe_unit), args.rpe_all_pairs};
 
   nlohmann::json report = metrics::evaluate_trajectory(gt, est, covariances, options);
-  report["formats"] = {{"gt", metrics::format_name(gt_format)},
-                       {"est", metrics::format_name(est_format)}};
+  report["formats"] = {
+      {"gt", gt_file ? dataset_pose_file_name(*gt_file) : metrics::format_name(gt_format)},
+      {"est", est_file ? dataset_pose_file_name(*est_file) : metrics::format_name(est_format)}};
+  if (gt_file == DatasetPoseFile::kRobotCarRadarOdometry)
+    report["formats"]["gt_start"] = {
+        {"x_m", gt_start.x}, {"y_m", gt_start.y}, {"theta_deg", args.gt_start[2]}};
   report["association"] = association;
   report["provenance"] = make_provenance(inputs, "none");
   print_summary(std::cout, report);

@@ -33,8 +33,8 @@ struct TrackArgs {
   std::string odometry = "icp";  // icp (our radar odometry on the frames) | file (the sequence's)
   std::string label;             // training label for the report: l12 | l12_l3 | "" (from weights)
   int threads = 2, particles = 500;
-  std::string precision = "auto";    // of the network measurement: fp32 | bf16 | auto
-  std::string pipeline = "auto";  // auto | sequential | overlap (core::FramePipelining)
+  std::string precision = "auto";       // of the network measurement: fp32 | bf16 | auto
+  std::string pipeline = "sequential";  // sequential | overlap (core::FramePipelining)
   unsigned long long seed = 1;
   double odom_sigma_m = 0.2, odom_sigma_deg = 1.0;  // Σ_m per step for tracking
   double diverge_frames = 20;  // consecutive frames beyond the offset range that mean divergence

@@ -90,7 +90,7 @@ nlohmann::json track_and_report(const TrackArgs& args) {
   options.first_frame = first;
   options.end_frame = end;
   options.odometry = odometry_source;
-  options.pipelining = core::frame_pipelining_from_name(args.pipeline, args.threads);
+  options.pipelining = core::frame_pipelining_from_name(args.pipeline);
   options.tracker.filter = filter;
   options.tracker.step_covariance = step_covariance(args);
   options.tracker.particles.particles = args.particles;

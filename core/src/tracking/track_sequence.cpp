@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <future>
 #include <stdexcept>
-#include <thread>
 
 #include "rall/core/odometry/radar_odometry.hpp"
 
@@ -64,14 +63,10 @@ class FramePreparer {
 
 }  // namespace
 
-FramePipelining frame_pipelining_from_name(const std::string& name, int measurement_threads) {
+FramePipelining frame_pipelining_from_name(const std::string& name) {
   if (name == "sequential") return FramePipelining::kSequential;
   if (name == "overlap") return FramePipelining::kOverlapped;
-  if (name == "auto")
-    return static_cast<int>(std::thread::hardware_concurrency()) > measurement_threads
-               ? FramePipelining::kOverlapped
-               : FramePipelining::kSequential;
-  throw std::invalid_argument("--pipeline must be auto, sequential or overlap");
+  throw std::invalid_argument("--pipeline must be sequential or overlap");
 }
 
 const char* frame_pipelining_name(FramePipelining pipelining) {

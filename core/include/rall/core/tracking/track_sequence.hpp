@@ -46,10 +46,9 @@ enum class FramePipelining {
   kSequential,  // "sequential": read, odometry, scan image, then the measurement, frame by frame
   kOverlapped,  // "overlap": the next frame's read, odometry and scan image on a second thread
 };
-// "auto" overlaps only where a core is left beside the measurement's threads: on a 2-core
-// machine with 2 torch threads the second thread slows the map crop and the network by about as
-// much as it hides (results/bench/track_pipeline.md).
-FramePipelining frame_pipelining_from_name(const std::string& name, int measurement_threads);
+// On the 2-core VM overlapping hid nothing, at 1 or 2 torch threads: the second thread slows the
+// map crop and the network by as much as it hides (results/bench/track_pipeline.md).
+FramePipelining frame_pipelining_from_name(const std::string& name);
 const char* frame_pipelining_name(FramePipelining pipelining);
 
 struct FrameTiming {
