@@ -11,7 +11,8 @@ import json
 import os
 import re
 import sys
-import tempfile
+
+from atomic_file import write_text_atomically
 
 
 def clean(name):
@@ -59,10 +60,7 @@ def main():
     if not args.out:
         sys.stdout.write(text)
         return
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(args.out)))
-    with os.fdopen(fd, "w") as f:
-        f.write(text)
-    os.replace(tmp, args.out)
+    write_text_atomically(args.out, text)
 
 
 if __name__ == "__main__":

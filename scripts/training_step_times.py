@@ -11,7 +11,8 @@ import json
 import os
 import statistics
 import subprocess
-import tempfile
+
+from atomic_file import write_text_atomically
 
 
 def main():
@@ -36,10 +37,7 @@ def main():
                      "max_step_s": max(steps)})
     record = {"command": args.command, "runs": rows,
               "radar_source": "simulated"}
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(args.out)))
-    with os.fdopen(fd, "w") as f:
-        f.write(json.dumps(record, indent=2) + "\n")
-    os.replace(tmp, args.out)
+    write_text_atomically(args.out, json.dumps(record, indent=2) + "\n")
 
 
 if __name__ == "__main__":
