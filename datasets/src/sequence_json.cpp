@@ -177,8 +177,26 @@ SequenceDescription read_sequence_json(const std::filesystem::path& path) {
   return sequence_description_from_json(j, path.string());
 }
 
+namespace {
+
+// An absolute path written relative to the sequence's folder, which the reader resolves it
+// against: a tree copied or cloned whole keeps working, and the file names no machine's folders.
+std::string relative_to(const std::filesystem::path& dir, const std::string& file) {
+  if (file.empty() || !std::filesystem::path(file).is_absolute()) return file;
+  std::error_code ec;
+  const std::filesystem::path rel =
+      std::filesystem::relative(file, std::filesystem::absolute(dir), ec);
+  return ec || rel.empty() ? file : rel.generic_string();
+}
+
+}  // namespace
+
 void write_sequence_json(const std::filesystem::path& path, const SequenceDescription& d) {
-  base::write_text_atomically(path, to_json(d).dump(2) + "\n");
+  SequenceDescription written = d;
+  const std::filesystem::path dir = path.parent_path().empty() ? "." : path.parent_path();
+  for (std::string* file : {&written.map, &written.data_dir, &written.sim_vegetation})
+    *file = relative_to(dir, *file);
+  base::write_text_atomically(path, to_json(written).dump(2) + "\n");
 }
 
 core::RadarSensor sensor_of(const SequenceDescription& d) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "rall/base/input_error.hpp"
@@ -97,6 +98,22 @@ TEST_P(SimulatedSequence, WrittenInTheRealLayoutAndReadBack) {
   EXPECT_FALSE(fs::exists(d.frame(2).radar_file));
   EXPECT_NEAR(d.frame(2).gt.x, s.frame(2).gt.x, 1e-9);
   EXPECT_EQ(cv::norm(d.scan(2).intensities, s.scan(2).intensities, cv::NORM_INF), 0.0);
+
+  // sequence.json names the map relative to its folder, so the tree copied elsewhere (and the
+  // original gone) still opens and renders the same bytes.
+  std::ifstream described_json(root / "described/sequence.json");
+  const nlohmann::json j = nlohmann::json::parse(described_json);
+  EXPECT_EQ(j.at("map"), "../world/map.json");
+  if (layout == "robotcar") {
+    EXPECT_EQ(j.at("sim_vegetation"), "../vegetation.png");
+  }
+  const cv::Mat frame2 = s.scan(2).intensities.clone();
+  const fs::path moved = fs::temp_directory_path() / ("rall_seq_moved_" + layout);
+  fs::remove_all(moved);
+  fs::copy(root, moved, fs::copy_options::recursive);
+  fs::remove_all(root);
+  const datasets::Sequence m = datasets::Sequence::open(moved / "described");
+  EXPECT_EQ(cv::norm(m.scan(2).intensities, frame2, cv::NORM_INF), 0.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Layouts, SimulatedSequence, ::testing::Values("robotcar", "mulran"));

@@ -2,6 +2,7 @@ rall_add_test(test_tools
   test_report_check.cpp
   test_tracking_table.cpp
   test_table_document.cpp
+  test_provenance.cpp
   LIBS rall_tools_lib)
 
 # The RO table regenerated from the release data and checked against the committed baseline.

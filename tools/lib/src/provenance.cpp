@@ -89,10 +89,18 @@ std::string command_line() {
   return g_command_line;
 }
 
+std::string provenance_path(const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::filesystem::path cwd = std::filesystem::current_path(ec);
+  if (ec) return path.generic_string();
+  const std::filesystem::path rel = std::filesystem::proximate(path, cwd, ec);
+  return ec || rel.empty() ? path.generic_string() : rel.generic_string();
+}
+
 nlohmann::json make_provenance(const std::vector<std::filesystem::path>& inputs,
                                const std::string& radar_source) {
   nlohmann::json hashes = nlohmann::json::object();
-  for (const auto& path : inputs) hashes[path.string()] = sha256_file(path);
+  for (const auto& path : inputs) hashes[provenance_path(path)] = sha256_file(path);
   return {{"version", RALL_VERSION},         {"git_commit", git_commit()},
           {"command", command_line()},       {"inputs", hashes},
           {"created_utc", utc_timestamp()},  {"radar_source", radar_source},

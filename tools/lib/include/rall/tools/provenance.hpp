@@ -19,7 +19,13 @@ void set_command_line(int argc, char** argv);
 // {"cpu": the model name from /proc/cpuinfo, "logical_cores": N}: where a timing was measured.
 nlohmann::json machine_description();
 
+// An input's name in a report: relative to the working directory (the form the command line
+// gave it, "../shared/data/..." from the repository root), so no report names this machine's
+// folders.
+std::string provenance_path(const std::filesystem::path& path);
+
 // radar_source: "real", "simulated" or "none" (no radar involved, e.g. trajectory files only).
+// The inputs are keyed by provenance_path, each with its sha256.
 nlohmann::json make_provenance(const std::vector<std::filesystem::path>& inputs,
                                const std::string& radar_source);
 
