@@ -49,6 +49,12 @@ add_test(NAME real_radar_regression
                  ${RALL_SHARED_DATA_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/real_radar)
 set_tests_properties(real_radar_regression PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 
+# kill -9 during rall simulate and rall train, rerun: the uninterrupted run's bytes.
+add_test(NAME kill_resume
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh $<TARGET_FILE:rall>
+                 ${CMAKE_BINARY_DIR}/kill_resume)
+set_tests_properties(kill_resume PROPERTIES TIMEOUT 300)
+
 # rall evaluate / convert on RobotCar radar_odometry.csv and MulRan global_pose.csv.
 add_test(NAME dataset_pose_files
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dataset_pose_files.sh $<TARGET_FILE:rall>
