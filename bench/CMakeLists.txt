@@ -7,6 +7,7 @@ add_executable(rall_bench
   bench_roofline.cpp
   bench_datasets.cpp
   bench_simulator.cpp
+  bench_map_crop.cpp
   bench_odometry.cpp
 )
 target_link_libraries(rall_bench PRIVATE rall_tools_lib rall_metrics rall_core_nn benchmark::benchmark rall_warnings)

@@ -9,6 +9,7 @@ add_library(rall_core STATIC
   src/map_json.cpp
   src/map_image.cpp
   src/map_crop.cpp
+  src/map_crop_reference.cpp
   src/safetensors.cpp
   src/npy.cpp
   src/model_config.cpp

@@ -30,17 +30,22 @@ double d_px(const MapInfo& info) {
   return whole_pixels(info.convention_abcd[3], info.res_m, "d");
 }
 
-int clamp_to_int(double v) {
+}  // namespace
+
+WorldToPixel world_to_pixel_transform(const MapInfo& info) {
+  return {info.res_m, a_px(info), d_px(info)};
+}
+
+int cell_index(double v) {
   if (std::isnan(v)) throw std::invalid_argument("world_to_cell: non-finite coordinate");
   constexpr double kLo = std::numeric_limits<int>::min();
   constexpr double kHi = std::numeric_limits<int>::max();
   return static_cast<int>(v < kLo ? kLo : (v > kHi ? kHi : v));
 }
 
-}  // namespace
-
 Eigen::Vector2d world_to_pixel(const MapInfo& info, double x, double y) {
-  return {-y / info.res_m - a_px(info) - 1.0, d_px(info) - x / info.res_m};
+  const WorldToPixel t = world_to_pixel_transform(info);
+  return {t.col(y), t.row(x)};
 }
 
 Eigen::Vector2d pixel_to_world(const MapInfo& info, double col, double row) {
@@ -48,9 +53,8 @@ Eigen::Vector2d pixel_to_world(const MapInfo& info, double col, double row) {
 }
 
 Eigen::Vector2i world_to_cell(const MapInfo& info, double x, double y) {
-  const double col = std::floor(-y / info.res_m) - a_px(info) - 1.0;
-  const double row = -std::floor(x / info.res_m) + d_px(info) - 1.0;
-  return {clamp_to_int(col), clamp_to_int(row)};
+  const WorldToPixel t = world_to_pixel_transform(info);
+  return {cell_index(t.cell_col(y)), cell_index(t.cell_row(x))};
 }
 
 Eigen::Vector2d cell_to_world(const MapInfo& info, int col, int row) {

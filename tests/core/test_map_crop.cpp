@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "rall/core/map_crop.hpp"
+#include "rall/core/map_crop_reference.hpp"
 
 namespace rall::core {
 namespace {
@@ -268,6 +269,35 @@ TEST(MapCrop, RejectsBadInput) {
   EXPECT_THROW(crop_map(map, info, {0, 0, std::numeric_limits<double>::infinity()}, 8, 8, 0.25,
                         Sampling::kBilinear),
                std::invalid_argument);
+}
+
+// The fast crop against the kept reference, byte for byte: random poses on a random map, some
+// partly or wholly outside it, both samplings, both output types, at two resolutions.
+TEST(MapCrop, FastCropIsTheReferenceByteForByte) {
+  cv::Mat map(200, 200, CV_8UC1);
+  cv::randu(map, 0, 256);
+  const MapInfo info = synthetic_info();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> where(-40.0, 40.0), heading(-kPi, kPi);
+  int partly_outside = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Pose2 pose{where(rng), where(rng), heading(rng)};
+    for (Sampling sampling : {Sampling::kNearest, Sampling::kBilinear}) {
+      for (CropType type : {CropType::kSameAsMap, CropType::kFloat32}) {
+        for (double res : {0.25, 0.125}) {
+          const CropResult fast = crop_map(map, info, pose, kCrop, kCrop + 8, res, sampling, type);
+          const CropResult ref =
+              crop_map_reference(map, info, pose, kCrop, kCrop + 8, res, sampling, type);
+          ASSERT_EQ(fast.image.type(), ref.image.type()) << trial;
+          ASSERT_EQ(fast.image.size(), ref.image.size()) << trial;
+          EXPECT_EQ(cv::norm(fast.image, ref.image, cv::NORM_INF), 0.0) << trial;
+          EXPECT_EQ(fast.outside_px, ref.outside_px) << trial;
+          partly_outside += fast.outside_px > 0 && fast.outside_px < kCrop * (kCrop + 8);
+        }
+      }
+    }
+  }
+  EXPECT_GT(partly_outside, 0);  // the borders were exercised
 }
 
 }  // namespace

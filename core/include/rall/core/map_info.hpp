@@ -16,6 +16,7 @@
 // col; floor(row_f) is the official row except on the measure-zero lines where x / res is
 // a whole number, where the official formula puts the point one row lower.
 #include <array>
+#include <cmath>
 #include <filesystem>
 
 #include <Eigen/Core>
@@ -41,6 +42,22 @@ Eigen::Vector2i world_to_cell(const MapInfo& info, double x, double y);
 Eigen::Vector2d cell_to_world(const MapInfo& info, int col, int row);
 // Whether the cell lies in the image; needs width_px and height_px.
 bool cell_in_map(const MapInfo& info, const Eigen::Vector2i& cell);
+
+// world_to_pixel and world_to_cell with the convention's offsets validated once, for loops over
+// many points (map crops). They are the same arithmetic: both functions above call these.
+struct WorldToPixel {
+  double res_m = 0.0;  // metres per pixel
+  double a_px = 0.0;   // convention a / res, a whole number
+  double d_px = 0.0;   // convention d / res, a whole number
+  double col(double y) const { return -y / res_m - a_px - 1.0; }
+  double row(double x) const { return d_px - x / res_m; }
+  double cell_col(double y) const { return std::floor(-y / res_m) - a_px - 1.0; }
+  double cell_row(double x) const { return -std::floor(x / res_m) + d_px - 1.0; }
+};
+// Throws std::invalid_argument when res_m is not > 0 or a / res, d / res are not whole.
+WorldToPixel world_to_pixel_transform(const MapInfo& info);
+// A cell coordinate as an int, clamped to the int range; throws on NaN.
+int cell_index(double v);
 
 // Reads {"image": "x.png", "res_m": 0.25, "convention_abcd": [a, b, c, d]}; the image
 // path is taken relative to the json's folder. Throws std::runtime_error naming the file
