@@ -4,23 +4,17 @@
 
 #include <string>
 
+#include "demo_world.hpp"
 #include "rall/core/map_crop_reference.hpp"
 #include "rall/core/model_config.hpp"
 #include "rall/core/model_inputs.hpp"
-#include "rall/sim/world_generator.hpp"
 
 namespace {
 
 using namespace rall::core;
 
-const rall::sim::GeneratedWorld& crop_world() {
-  static const rall::sim::GeneratedWorld world =
-      rall::sim::generate_world(rall::sim::WorldParams{});
-  return world;
-}
-
 void map_crops(benchmark::State& state, const std::string& preset, bool reference) {
-  const rall::sim::GeneratedWorld& w = crop_world();
+  const rall::sim::GeneratedWorld& w = rall::bench::demo_world();
   const ModelConfig config = preset_config(preset);
   const int factor = supersampling_factor(config.res_m_per_px, w.info.res_m);
   const int fine_px = config.image_px * factor;

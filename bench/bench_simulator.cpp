@@ -4,28 +4,22 @@
 
 #include <filesystem>
 
+#include "demo_world.hpp"
 #include "rall/datasets/mulran_radar.hpp"
 #include "rall/datasets/polar_to_cartesian.hpp"
 #include "rall/datasets/robotcar_radar.hpp"
 #include "rall/sim/radar_simulator.hpp"
-#include "rall/sim/world_generator.hpp"
 
 namespace {
 
 using namespace rall::datasets;
-
-const rall::sim::GeneratedWorld& demo_world() {
-  static const rall::sim::GeneratedWorld world =
-      rall::sim::generate_world(rall::sim::WorldParams{});
-  return world;
-}
 
 rall::core::RadarSensor sensor_for(bool robotcar) {
   return robotcar ? rall::core::cts350x() : rall::core::cir204h();
 }
 
 void simulate_frames(benchmark::State& state, bool robotcar, rall::sim::SpeckleKernel speckle) {
-  const rall::sim::GeneratedWorld& w = demo_world();
+  const rall::sim::GeneratedWorld& w = rall::bench::demo_world();
   rall::sim::RadarSimParams params;
   params.speckle_kernel = speckle;
   const rall::sim::SimWorld world(w.map, w.info, w.gt, params, 1);
@@ -53,7 +47,7 @@ BENCHMARK_CAPTURE(BM_SimulateFrame_Reference, cts350x, true)->Unit(benchmark::kM
 BENCHMARK_CAPTURE(BM_SimulateFrame_Reference, cir204h, false)->Unit(benchmark::kMillisecond);
 
 void BM_ReadSimulatedFrame(benchmark::State& state, bool robotcar) {
-  const rall::sim::GeneratedWorld& w = demo_world();
+  const rall::sim::GeneratedWorld& w = rall::bench::demo_world();
   const rall::sim::RadarSimParams params;
   const rall::sim::SimWorld world(w.map, w.info, w.gt, params, 1);
   const rall::sim::RadarSimulator sim(world, sensor_for(robotcar), params, 1);

@@ -18,6 +18,31 @@ constexpr float kOutsideCoord = -4.0f;
 
 }  // namespace
 
+void check_crop_inputs(const cv::Mat& map, const MapInfo& info, const Pose2& pose, int height_px,
+                       int width_px, double res_m_per_px) {
+  if (map.empty()) throw std::invalid_argument("crop_map: the map is empty");
+  if (map.channels() != 1) {
+    throw std::invalid_argument("crop_map: the map must have one channel, got " +
+                                std::to_string(map.channels()));
+  }
+  if ((info.width_px != 0 || info.height_px != 0) &&
+      (info.width_px != map.cols || info.height_px != map.rows)) {
+    throw std::invalid_argument("crop_map: map is " + std::to_string(map.cols) + "x" +
+                                std::to_string(map.rows) + " but MapInfo says " +
+                                std::to_string(info.width_px) + "x" +
+                                std::to_string(info.height_px));
+  }
+  if (height_px <= 0 || width_px <= 0) {
+    throw std::invalid_argument("crop_map: crop size must be positive, got " +
+                                std::to_string(height_px) + "x" + std::to_string(width_px));
+  }
+  if (!std::isfinite(res_m_per_px) || res_m_per_px <= 0.0) {
+    throw std::invalid_argument("crop_map: resolution must be finite and > 0, got " +
+                                std::to_string(res_m_per_px));
+  }
+  if (!is_finite(pose)) throw std::invalid_argument("crop_map: the pose is not finite");
+}
+
 CropResult crop_map_reference(const cv::Mat& map, const MapInfo& info, const Pose2& pose,
                               int height_px, int width_px, double res_m_per_px, Sampling sampling,
                               CropType type) {

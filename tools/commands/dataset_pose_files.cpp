@@ -6,6 +6,7 @@
 
 #include "rall/base/input_error.hpp"
 #include "rall/datasets/mulran_global_pose.hpp"
+#include "rall/datasets/pose_file.hpp"
 #include "rall/datasets/robotcar_odometry.hpp"
 
 namespace rall::tools {
@@ -30,11 +31,8 @@ metrics::Trajectory read_robotcar_ro(const std::filesystem::path& path, const co
 
 metrics::Trajectory read_mulran_global(const std::filesystem::path& path) {
   const datasets::MulRanGlobalPoses g = datasets::read_mulran_global_pose(path);
-  metrics::Trajectory t;
-  for (std::size_t i = 0; i < g.poses.size(); ++i) {
-    t.poses.push_back(metrics::pose_from_xytheta(g.poses[i].x, g.poses[i].y, g.poses[i].theta));
-    t.stamps_s.push_back(static_cast<double>(g.stamps_ns[i]) * 1e-9);  // INS instants
-  }
+  metrics::Trajectory t = datasets::to_trajectory(g.poses);
+  for (int64_t ns : g.stamps_ns) t.stamps_s.push_back(static_cast<double>(ns) * 1e-9);  // INS
   return t;
 }
 
