@@ -5,6 +5,7 @@ add_library(rall_core STATIC
   src/png_write.cpp
   src/radar/polar_scan.cpp
   src/pose2.cpp
+  src/state_json.cpp
   src/map_info.cpp
   src/map_json.cpp
   src/map_image.cpp
@@ -21,6 +22,7 @@ add_library(rall_core STATIC
   src/odometry/radar_odometry.cpp
   src/odometry/radar_odometry_params.cpp
   src/tracking/offset_volume.cpp
+  src/tracking/track_checkpoint.cpp
   src/filter/particle_filter.cpp
 )
 target_include_directories(rall_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -26,7 +26,7 @@ head -30 "$data/rall-official/gt_poses/RobotCar/pose_xy_02.txt" > "$corpus/traje
 head -30 "$data/rall-official/odom/MulRan/DCC02_odom.txt" > "$corpus/trajectory/steps.txt"
 printf '1547131046.353776 0 0 0 0 0 0 1\n1547131046.6 2.2 0.05 0 0 0 0.005 0.99998\n' > "$corpus/trajectory/tum.txt"
 printf '1547131046353776 1\n1547131046606586 1\n' > "$corpus/trajectory/stamps.txt"
-"$bin/fuzz_make_seeds" "$corpus/radar_png"
+"$bin/fuzz_make_seeds" "$corpus/radar_png" "$corpus/json_files"
 real_csv=$(ls "$data"/mulran-sample/ray/*.csv | head -1)
 head -c 2000 "$real_csv" > "$corpus/mulran_csv/real_prefix.csv"
 for a in 0 1 2 3; do echo "156471897591163841$a,$(( a * 90 )).0,$(( a * 1400 )),7,1,2,3,40,250,0"; done > "$corpus/mulran_csv/small.csv"

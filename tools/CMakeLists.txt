@@ -57,6 +57,7 @@ add_executable(rall
   commands/train.cpp
   commands/track.cpp
   commands/track_outputs.cpp
+  commands/track_resume.cpp
   commands/search.cpp
   commands/check.cpp
   commands/demo.cpp

@@ -128,6 +128,12 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
   track->add_option("--kidnap", tr->kidnap, "The jump: DX DY DTHETA_DEG in the body frame")
       ->expected(3)
       ->capture_default_str();
+  track
+      ->add_option("--checkpoint-every", tr->checkpoint_every,
+                   "Frames between checkpoints (OUT/track_checkpoint.cbor; 0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  track->add_flag("--resume", tr->resume, "Continue from OUT's checkpoint");
   out.push_back({track, [tr] { return run_track(*tr); }});
 
   auto sa = std::make_shared<SearchArgs>();

@@ -9,4 +9,4 @@ foreach(target ${RALL_FUZZ_TARGETS})
 endforeach()
 # Small seed files generated with OpenCV (PNG kinds a scan folder can hold).
 add_executable(fuzz_make_seeds make_seeds.cpp)
-target_link_libraries(fuzz_make_seeds PRIVATE rall_datasets)
+target_link_libraries(fuzz_make_seeds PRIVATE rall_datasets rall_core)

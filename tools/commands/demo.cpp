@@ -51,6 +51,7 @@ nlohmann::json track_the_loop(const DemoArgs& args, const fs::path& out) {
   track.threads = args.threads;
   track.precision = args.precision;
   track.quiet = args.quiet;
+  track.checkpoint_every = 0;  // the demo starts again after a kill (tools/README.md)
   std::cout << "rall demo: localizing along the loop with " << track.weights << "\n";
   const nlohmann::json r = track_and_report(track);
   return {{"method", r.at("method")},     {"weights", track.weights},

@@ -43,6 +43,8 @@ struct TrackArgs {
   double lost_std_fraction = 1.0;  // see core/tracking/pose_tracker.hpp
   int kidnap_frame = -1;  // at this frame the state jumps by `kidnap` (m, m, deg, body frame)
   std::vector<double> kidnap = {15.0, 0.0, 10.0};
+  int checkpoint_every = 50;  // frames between OUT/track_checkpoint.cbor writes (0: none)
+  bool resume = false;        // continue from OUT/track_checkpoint.cbor
 };
 int run_track(const TrackArgs& args);
 // run_track's work: tracks, writes every output under args.out and returns report.json's content.

@@ -10,10 +10,12 @@
 #include "commands/localization.hpp"
 #include "commands/sequence_inputs.hpp"
 #include "commands/track_outputs.hpp"
+#include "commands/track_resume.hpp"
 #include "rall/core/progress.hpp"
 #include "rall/core/tracking/measurement_model.hpp"
 #include "rall/core/tracking/pose_tracker.hpp"
 #include "rall/core/tracking/track_sequence.hpp"
+#include "rall/tools/provenance.hpp"
 #include "rall/tools/tracking_table.hpp"
 
 namespace rall::tools {
@@ -64,6 +66,29 @@ class SequenceTrackingSource : public core::TrackingSource {
   SequenceInputs& inputs_;
 };
 
+// Everything the record depends on: a checkpoint made under another fingerprint is refused.
+// Not in it: --pipeline (the same record either way), --label and --diverge-frames (the report
+// only), --quiet, --checkpoint-every and --resume.
+nlohmann::json run_fingerprint(const TrackArgs& args, const SequenceInputs& inputs, int first,
+                               int end) {
+  return {{"sequence_json_sha256", sha256_file(inputs.sequence().dir() / "sequence.json")},
+          {"map_json_sha256", sha256_file(inputs.sequence().map_json())},
+          {"weights_sha256", args.weights.empty() ? "" : sha256_file(args.weights)},
+          {"preset", args.preset},
+          {"filter", args.filter},
+          {"measurement", args.measurement},
+          {"odometry", args.odometry},
+          {"frames", {first, end}},
+          {"threads", args.threads},
+          {"precision", args.precision},
+          {"particles", args.particles},
+          {"seed", args.seed},
+          {"odom_sigma", {args.odom_sigma_m, args.odom_sigma_deg}},
+          {"recovery", !args.no_recovery},
+          {"lost_std_fraction", args.lost_std_fraction},
+          {"kidnap", {args.kidnap_frame, args.kidnap}}};
+}
+
 }  // namespace
 
 nlohmann::json track_and_report(const TrackArgs& args) {
@@ -99,9 +124,13 @@ nlohmann::json track_and_report(const TrackArgs& args) {
   options.tracker.lost_std_fraction = args.lost_std_fraction;
   options.kidnap_frame = args.kidnap_frame;
   options.kidnap = {args.kidnap[0], args.kidnap[1], args.kidnap[2] * M_PI / 180.0};
+  const TrackResume resume(args.out, args.resume, run_fingerprint(args, inputs, first, end));
+  options.checkpoint_every = args.checkpoint_every;
+  options.on_checkpoint = resume.writer();
+  options.resume = resume.checkpoint();
   core::Progress progress(
       "track " + args.filter + "/" + (measuring ? args.measurement : "-") + ": frame",
-      core::progress_mode(args.quiet));
+      core::progress_mode(args.quiet), options.resume ? options.resume->next_frame - first : 0);
   SequenceTrackingSource source(inputs);
   const core::TrackRecord record = core::track_sequence(options, source, model.get(), &progress);
 
@@ -120,7 +149,10 @@ nlohmann::json track_and_report(const TrackArgs& args) {
   method.odom_sigma_deg = args.odom_sigma_deg;
   method.weights = network ? args.weights : "";
   method.recovery = options.tracker.recover && filter == core::TrackingFilter::kKalman;
-  return write_track_outputs(args.out, inputs, method, record, first, end, args.diverge_frames);
+  const nlohmann::json report =
+      write_track_outputs(args.out, inputs, method, record, first, end, args.diverge_frames);
+  resume.finished();
+  return report;
 }
 
 int run_track(const TrackArgs& args) {

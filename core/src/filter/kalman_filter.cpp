@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace rall::core::nn {
+namespace rall::core {
 
 namespace {
 
@@ -133,4 +133,4 @@ torch::Tensor diagonal_covariance(double sigma_xy_m, double sigma_theta_rad, tor
       torch::TensorOptions().dtype(dtype)));
 }
 
-}  // namespace rall::core::nn
+}  // namespace rall::core

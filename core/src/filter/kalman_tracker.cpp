@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "rall/core/filter/kalman_filter.hpp"
+#include "rall/core/state_json.hpp"
 
 namespace rall::core {
 
@@ -50,8 +51,8 @@ void KalmanTracker::initialize(const Pose2& mean, const Eigen::Matrix3d& covaria
 void KalmanTracker::predict(const Pose2& step, const Eigen::Matrix3d& step_covariance) {
   check_finite(step, "odometry step");
   torch::NoGradGuard no_grad;
-  const nn::KalmanState s =
-      nn::kf_predict({row(mean_), matrix(covariance_)}, row(step), matrix(step_covariance)[0]);
+  const KalmanState s =
+      kf_predict({row(mean_), matrix(covariance_)}, row(step), matrix(step_covariance)[0]);
   mean_ = pose_of(s.mean);
   covariance_ = matrix_of(s.covariance);
 }
@@ -63,10 +64,25 @@ void KalmanTracker::update(const Pose2& offset, const Eigen::Vector3d& offset_va
   const Eigen::Vector3d nu(z.x - mean_.x, z.y - mean_.y, wrap_angle(z.theta - mean_.theta));
   last_nis_ = nu.dot((covariance_ + sigma_o).ldlt().solve(nu));
   torch::NoGradGuard no_grad;
-  const nn::KalmanState s =
-      nn::kf_update({row(mean_), matrix(covariance_)}, row(offset), matrix(sigma_o));
+  const KalmanState s = kf_update({row(mean_), matrix(covariance_)}, row(offset), matrix(sigma_o));
   mean_ = pose_of(s.mean);
   covariance_ = matrix_of(s.covariance);
+}
+
+nlohmann::json KalmanTracker::state() const {
+  return {{"mean", pose_state(mean_)},
+          {"covariance", matrix_state(covariance_)},
+          {"last_nis", last_nis_}};
+}
+
+void KalmanTracker::restore(const nlohmann::json& j) {
+  try {
+    mean_ = pose_from_state(j.at("mean"), "Kalman filter state mean");
+    covariance_ = matrix_from_state(j.at("covariance"), "Kalman filter state covariance");
+    last_nis_ = j.at("last_nis").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("Kalman filter state: ") + e.what());
+  }
 }
 
 }  // namespace rall::core

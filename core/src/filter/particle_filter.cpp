@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -10,6 +11,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "rall/base/random.hpp"
+#include "rall/core/state_json.hpp"
 
 namespace rall::core {
 namespace {
@@ -212,6 +214,38 @@ double ParticleFilter::effective_sample_size() const {
   double sum_sq = 0.0;
   for (const double w : weights_) sum_sq += w * w;
   return 1.0 / sum_sq;
+}
+
+nlohmann::json ParticleFilter::state() const {
+  std::ostringstream rng;
+  rng << rng_;
+  nlohmann::json particles = nlohmann::json::array();
+  for (const Pose2& p : particles_) particles.push_back(pose_state(p));
+  return {{"rng", rng.str()},
+          {"spare_normal", spare_normal_ ? nlohmann::json(*spare_normal_) : nlohmann::json()},
+          {"particles", particles},
+          {"weights", weights_}};
+}
+
+void ParticleFilter::restore(const nlohmann::json& j) {
+  const std::string what = "particle filter state";
+  try {
+    std::istringstream rng(j.at("rng").get<std::string>());
+    std::mt19937_64 restored;
+    if (!(rng >> restored)) fail(what, "the random stream cannot be read");
+    std::vector<Pose2> particles;
+    for (const nlohmann::json& p : j.at("particles"))
+      particles.push_back(pose_from_state(p, what + " particle"));
+    std::vector<double> weights = numbers_from_state<double>(j.at("weights"), what + " weights");
+    if (weights.size() != particles.size()) fail(what, "as many weights as particles expected");
+    rng_ = restored;
+    spare_normal_.reset();
+    if (!j.at("spare_normal").is_null()) spare_normal_ = j.at("spare_normal").get<double>();
+    particles_ = std::move(particles);
+    weights_ = std::move(weights);
+  } catch (const nlohmann::json::exception& e) {
+    fail(what, e.what());
+  }
 }
 
 }  // namespace rall::core

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <deque>
 #include <optional>
+#include <stdexcept>
 #include <utility>
+
+#include "rall/core/state_json.hpp"
 
 namespace rall::core {
 namespace {
@@ -139,6 +142,46 @@ int RadarOdometry::frames() const {
 }
 void RadarOdometry::reset() {
   state_ = std::make_unique<State>();
+}
+
+nlohmann::json RadarOdometry::state() const {
+  const State& st = *state_;
+  nlohmann::json keyframes = nlohmann::json::array();
+  for (const Keyframe& k : st.keyframes)
+    keyframes.push_back({{"pose", pose_state(k.pose)}, {"points", points_state(k.points)}});
+  return {{"frames", st.frames},
+          {"pose", pose_state(st.pose)},
+          {"velocity", pose_state(st.velocity)},
+          {"predicted", st.predicted},
+          {"keyframes", keyframes},
+          {"first_points", points_state(st.first.points)},
+          {"first_sweep_fraction", st.first.sweep_fraction},
+          {"first_peaks", st.first.peaks},
+          {"first_pending", st.first_pending}};
+}
+
+void RadarOdometry::restore(const nlohmann::json& j) {
+  const std::string what = "odometry state";
+  auto st = std::make_unique<State>();
+  try {
+    st->frames = j.at("frames").get<int>();
+    st->pose = pose_from_state(j.at("pose"), what + " pose");
+    st->velocity = pose_from_state(j.at("velocity"), what + " velocity");
+    st->predicted = j.at("predicted").get<bool>();
+    for (const nlohmann::json& k : j.at("keyframes"))
+      st->keyframes.push_back({pose_from_state(k.at("pose"), what + " keyframe pose"),
+                               points_from_state(k.at("points"), what + " keyframe points")});
+    st->first.points = points_from_state(j.at("first_points"), what + " first_points");
+    st->first.sweep_fraction =
+        numbers_from_state<float>(j.at("first_sweep_fraction"), what + " first_sweep_fraction");
+    st->first.peaks = j.at("first_peaks").get<int>();
+    st->first_pending = j.at("first_pending").get<bool>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(what + ": " + e.what());
+  }
+  if (st->frames > 0 && st->keyframes.empty())
+    throw std::invalid_argument(what + ": frames without keyframes");
+  state_ = std::move(st);
 }
 
 // ICP from each start (the prediction first), each with the points de-skewed by its own step;

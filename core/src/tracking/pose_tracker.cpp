@@ -121,4 +121,28 @@ TrackerStep PoseTracker::process(const std::optional<Pose2>& odometry_step,
   return out;
 }
 
+nlohmann::json PoseTracker::state() const {
+  nlohmann::json j = {{"filter", tracking_filter_name(params_.filter)},
+                      {"kalman", kf_.state()},
+                      {"lost_streak", lost_streak_},
+                      {"frames_since_recovery", frames_since_recovery_}};
+  if (params_.filter == TrackingFilter::kParticle) j["particles"] = pf_.state();
+  return j;
+}
+
+void PoseTracker::restore(const nlohmann::json& j) {
+  try {
+    if (j.at("filter").get<std::string>() != tracking_filter_name(params_.filter))
+      throw std::invalid_argument("tracker state: saved for filter " +
+                                  j.at("filter").get<std::string>() + ", this tracker runs " +
+                                  tracking_filter_name(params_.filter));
+    kf_.restore(j.at("kalman"));
+    if (params_.filter == TrackingFilter::kParticle) pf_.restore(j.at("particles"));
+    lost_streak_ = j.at("lost_streak").get<int>();
+    frames_since_recovery_ = j.at("frames_since_recovery").get<int>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("tracker state: ") + e.what());
+  }
+}
+
 }  // namespace rall::core

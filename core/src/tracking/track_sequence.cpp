@@ -24,13 +24,20 @@ struct PreparedFrame {
   PolarScan polar;
   std::optional<Pose2> step;
   cv::Mat scan_image;
+  nlohmann::json odometry_state;  // after this frame, on checkpoint frames (ICP only)
   double io_ms = 0, odometry_ms = 0, scan_ms = 0;
 };
+
+bool is_checkpoint_frame(const TrackSequenceOptions& o, int i) {
+  return o.checkpoint_every > 0 && o.on_checkpoint && i + 1 < o.end_frame &&
+         (i - o.first_frame + 1) % o.checkpoint_every == 0;
+}
 
 class FramePreparer {
  public:
   FramePreparer(const TrackSequenceOptions& options, TrackingSource& source)
-      : source_(source),
+      : options_(options),
+        source_(source),
         first_(options.first_frame),
         icp_(options.odometry == OdometrySource::kIcp),
         measuring_(options.tracker.filter != TrackingFilter::kOdometryOnly) {}
@@ -44,6 +51,7 @@ class FramePreparer {
     if (icp_) {
       const OdometryStep o = odometry_.process(f.polar);
       if (i > first_) f.step = o.step;
+      if (is_checkpoint_frame(options_, i)) f.odometry_state = odometry_.state();
     } else if (i > first_) {
       f.step = source_.recorded_step(i);
     }
@@ -54,7 +62,12 @@ class FramePreparer {
     return f;
   }
 
+  void restore(const nlohmann::json& odometry_state) {
+    if (icp_) odometry_.restore(odometry_state);
+  }
+
  private:
+  const TrackSequenceOptions& options_;
   TrackingSource& source_;
   int first_;
   bool icp_, measuring_;
@@ -87,15 +100,27 @@ TrackRecord track_sequence(const TrackSequenceOptions& options, TrackingSource& 
   PoseTracker tracker(options.tracker, model,
                       [&source](const Pose2& p) { return source.map_crop(p); });
   tracker.initialize(source.ground_truth(first));
+  TrackRecord record;
+  int start = first;
+  if (options.resume) {
+    const TrackCheckpoint& c = *options.resume;
+    if (c.next_frame <= first || c.next_frame > end ||
+        c.record.estimates.size() != static_cast<std::size_t>(c.next_frame - first))
+      throw std::invalid_argument("track_sequence: the checkpoint's frames do not lie in [" +
+                                  std::to_string(first) + ", " + std::to_string(end) + ")");
+    tracker.restore(c.tracker);
+    prepare.restore(c.odometry);
+    record = c.record;
+    start = c.next_frame;
+  }
   auto prepare_on_second_thread = [&prepare](int i) {
     return std::async(std::launch::async, [&prepare, i] { return prepare(i); });
   };
 
-  TrackRecord record;
   std::future<PreparedFrame> next;
-  if (overlapped && first < end) next = prepare_on_second_thread(first);
+  if (overlapped && start < end) next = prepare_on_second_thread(start);
   auto frame_start = Clock::now();
-  for (int i = first; i < end; ++i) {
+  for (int i = start; i < end; ++i) {
     PreparedFrame frame = overlapped ? next.get() : prepare(i);
     if (overlapped && i + 1 < end) next = prepare_on_second_thread(i + 1);
     FrameTiming timing;
@@ -120,6 +145,8 @@ TrackRecord track_sequence(const TrackSequenceOptions& options, TrackingSource& 
     record.covariances.push_back(r.covariance);
     record.gt.push_back(source.ground_truth(i));
     record.timings.push_back(timing);
+    if (is_checkpoint_frame(options, i))
+      options.on_checkpoint({i + 1, record, tracker.state(), frame.odometry_state, nullptr});
     if (progress) {
       const double err =
           std::hypot(r.estimate.x - record.gt.back().x, r.estimate.y - record.gt.back().y);

@@ -13,6 +13,7 @@
 #include "checkpoint.hpp"
 #include "optimizer.hpp"
 #include "rall/base/atomic_write.hpp"
+#include "rall/base/input_error.hpp"
 #include "rall/core/filter/kalman_filter.hpp"
 #include "rall/core/model_inputs.hpp"
 #include "rall/core/nn/rall_net.hpp"
@@ -29,7 +30,7 @@ namespace {
 
 void check_inputs(const ModelConfig& config, const TrainingOptions& o, const TrainingData& data) {
   validate(config);
-  nn::l3_form_from_name(o.l3_form);  // a bad name fails before any work
+  l3_form_from_name(o.l3_form);  // a bad name fails before any work
   if (o.steps < 1 || o.batch < 1 || o.checkpoint_every < 1 || o.validate_every < 1 ||
       o.lr_decay_every < 1 || o.validation_samples < 1 || o.threads < 1 ||
       !(o.learning_rate > 0.0) || !(o.patch_lr_scale > 0.0) || !(o.radar_lr_scale >= 0.0))
@@ -77,8 +78,9 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
   torch::manual_seed(o.seed);
   fs::create_directories(run.out_dir);
   if (has_checkpoint(run.out_dir) && !run.resume)
-    throw std::runtime_error(run.out_dir.string() +
-                             " already holds a checkpoint: pass --resume or use another folder");
+    base::throw_input_error((run.out_dir / "checkpoint.json").string(), 0,
+                            "a killed run's checkpoint: pass --resume to continue it, or use "
+                            "another folder");
 
   nn::RallNet net(config);
   const bool fresh_patch_net = run.init_weights.empty() || run.init_is_embedding_only;
@@ -104,8 +106,8 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
       now.erase(free_key);
     }
     if (saved != now)
-      throw std::runtime_error(run.out_dir.string() + "/checkpoint.json was made with options " +
-                               saved.dump() + ", not " + now.dump());
+      base::throw_input_error((run.out_dir / "checkpoint.json").string(), 0,
+                              "made with options " + saved.dump() + ", not " + now.dump());
     state.options = to_json(o);
     truncate_log(log_path, state.step);
   } else {

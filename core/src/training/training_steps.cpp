@@ -109,9 +109,9 @@ StepLosses l3_step(nn::RallNet& net, const RunBatch& runs, const TrainingData& d
   std::vector<Pose2> starts;
   for (int64_t b = 0; b < batch; ++b)
     starts.push_back(prior_for_offset(data.gt(runs.start_frames[b]), runs.start_offsets[b]));
-  nn::KalmanState state{poses_to_tensor(starts), torch::eye(3).expand({batch, 3, 3}).clone()};
+  KalmanState state{poses_to_tensor(starts), torch::eye(3).expand({batch, 3, 3}).clone()};
   const torch::Tensor odometry_cov =
-      nn::diagonal_covariance(c.odom_sigma_m, c.odom_sigma_deg / kRadToDeg);
+      diagonal_covariance(c.odom_sigma_m, c.odom_sigma_deg / kRadToDeg);
   std::vector<torch::Tensor> estimates, covariances, truths;
   torch::Tensor l12_sum = torch::zeros({});
   StepLosses out;
@@ -119,7 +119,7 @@ StepLosses l3_step(nn::RallNet& net, const RunBatch& runs, const TrainingData& d
     if (t > 0) {
       std::vector<Pose2> steps;
       for (int s : runs.start_frames) steps.push_back(data.odometry(s + t - 1));
-      state = nn::kf_predict(state, poses_to_tensor(steps), odometry_cov);
+      state = kf_predict(state, poses_to_tensor(steps), odometry_cov);
     }
     // The map is cropped at the predicted pose; the gradient reaches the estimate through the
     // measurement, not through where the crop was taken.
@@ -140,15 +140,15 @@ StepLosses l3_step(nn::RallNet& net, const RunBatch& runs, const TrainingData& d
     out.l1 += losses.l1.item<double>() / c.l3_run_frames;
     out.l2 += losses.l2.item<double>() / c.l3_run_frames;
     const torch::Tensor variance = o.l3_covariance_gradient ? d.variance : d.variance.detach();
-    state = nn::kf_update(state, d.mean, torch::diag_embed(variance + 1e-6));
+    state = kf_update(state, d.mean, torch::diag_embed(variance + 1e-6));
     torch::Tensor gt_rows = poses_to_tensor(gts);
     estimates.push_back(state.mean);
     covariances.push_back(state.covariance);
     truths.push_back(gt_rows);
   }
   const torch::Tensor l3 =
-      nn::l3_loss(torch::stack(estimates), torch::stack(covariances), torch::stack(truths),
-                  c.l3_det_weight, nn::l3_form_from_name(o.l3_form));
+      l3_loss(torch::stack(estimates), torch::stack(covariances), torch::stack(truths),
+              c.l3_det_weight, l3_form_from_name(o.l3_form));
   out.l3 = l3.item<double>();
   out.total = l3 + o.l12_weight_in_l3 * l12_sum / c.l3_run_frames;
   return out;

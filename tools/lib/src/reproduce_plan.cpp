@@ -1,6 +1,7 @@
 // plan.json and the job files of `rall reproduce plan`, and which jobs are finished already.
 #include "rall/tools/reproduce_plan.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -56,7 +57,12 @@ bool job_is_finished(const PlannedJob& job, const fs::path& runs, std::string* w
   const json& provenance = j["provenance"];
   std::vector<std::string> recorded = split_on_spaces(provenance.value("command", ""));
   if (!recorded.empty()) recorded.erase(recorded.begin());  // the binary: any path to it
-  if (recorded != job.args) return fail("made by another command");
+  // --resume says how a killed run continues, not what it computes.
+  auto without_resume = [](std::vector<std::string> args) {
+    args.erase(std::remove(args.begin(), args.end(), "--resume"), args.end());
+    return args;
+  };
+  if (without_resume(recorded) != without_resume(job.args)) return fail("made by another command");
   const json inputs = provenance.value("inputs", json::object());
   for (const auto& [path, hash] : inputs.items()) {
     fs::path input(path);

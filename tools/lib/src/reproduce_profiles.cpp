@@ -119,7 +119,7 @@ class PlanBuilder {
     args.insert(args.end(), m.args.begin(), m.args.end());
     if (*m.model) args.insert(args.end(), {"--weights", pin_model(m.model)});
     args.insert(args.end(), {"--odometry", plan_.options.odometry, "--threads", threads(),
-                             "--quiet", "--out", out});
+                             "--quiet", "--resume", "--out", out});
     add({"track-" + sequence + "-" + m.suffix,
          JobKind::kTrack,
          stage,

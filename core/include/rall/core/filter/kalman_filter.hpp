@@ -11,7 +11,7 @@
 //   L3 = (1/k) Σ_t (x̂_t − x_t)ᵀ Σ̂_t⁻¹ (x̂_t − x_t) + β det(Σ̂_t), angle errors wrapped.
 #include <torch/torch.h>
 
-namespace rall::core::nn {
+namespace rall::core {
 
 struct KalmanState {
   torch::Tensor mean;        // (B, 3)
@@ -48,4 +48,4 @@ L3Form l3_form_from_name(const std::string& name);  // "det" | "nll"; throws on 
 torch::Tensor diagonal_covariance(double sigma_xy_m, double sigma_theta_rad,
                                   torch::Dtype dtype = torch::kFloat32);
 
-}  // namespace rall::core::nn
+}  // namespace rall::core

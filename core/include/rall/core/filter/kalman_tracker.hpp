@@ -4,6 +4,7 @@
 // innovation squared of each update, NIS = νᵀ (Σ̄ + Σ_o)⁻¹ ν with ν = z − x̄ (angle wrapped),
 // for consistency checks and recovery.
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include "rall/core/pose2.hpp"
 
@@ -20,6 +21,10 @@ class KalmanTracker {
   const Pose2& mean() const { return mean_; }
   const Eigen::Matrix3d& covariance() const { return covariance_; }
   double last_nis() const { return last_nis_; }
+
+  // For checkpoints (bit-exact); restore throws std::invalid_argument on a malformed state.
+  nlohmann::json state() const;
+  void restore(const nlohmann::json& state);
 
  private:
   Pose2 mean_;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include "rall/core/pose2.hpp"
 #include "rall/core/tracking/offset_volume.hpp"
@@ -62,6 +63,11 @@ class ParticleFilter {
 
   const std::vector<Pose2>& particles() const { return particles_; }
   const std::vector<double>& weights() const { return weights_; }
+
+  // Particles, weights and the random stream's position, for checkpoints (bit-exact);
+  // restore throws std::invalid_argument on a malformed state.
+  nlohmann::json state() const;
+  void restore(const nlohmann::json& state);
 
  private:
   double uniform();  // [0, 1), 53 random bits

@@ -91,6 +91,11 @@ class RadarOdometry {
   int frames() const;
   void reset();
   const RadarOdometryParams& params() const { return params_; }
+  // Everything the next sweep's step depends on (pose, velocity, the local map's keyframes),
+  // for checkpoints: a restored odometry continues as the saved one would have, bit for bit.
+  // restore throws std::invalid_argument naming the malformed field.
+  nlohmann::json state() const;
+  void restore(const nlohmann::json& state);
 
  private:
   struct State;

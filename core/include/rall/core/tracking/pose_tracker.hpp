@@ -17,6 +17,7 @@
 #include <string>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
 #include "rall/core/filter/kalman_tracker.hpp"
@@ -78,6 +79,11 @@ class PoseTracker {
                       const std::function<cv::Mat()>& scan_image);
 
   const PoseTrackerParams& params() const { return params_; }
+
+  // The filters' state and the recovery counters, for checkpoints (bit-exact); restore throws
+  // std::invalid_argument on a malformed state.
+  nlohmann::json state() const;
+  void restore(const nlohmann::json& state);
 
  private:
   bool lost(double nis, const OffsetMeasurement& m) const;

@@ -4,6 +4,7 @@
 // and the tracker takes its step (pose_tracker.hpp: predict; scan → BEV image → embeddings →
 // cost volume → offset distribution → filter update; recovery when lost). The record it returns
 // is what the reports are made from (tools/commands/track_outputs.hpp).
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +17,8 @@
 #include "rall/core/radar/polar_scan.hpp"
 #include "rall/core/tracking/measurement_model.hpp"
 #include "rall/core/tracking/pose_tracker.hpp"
+#include "rall/core/tracking/track_checkpoint.hpp"
+#include "rall/core/tracking/track_record.hpp"
 
 namespace rall::core {
 
@@ -51,29 +54,6 @@ enum class FramePipelining {
 FramePipelining frame_pipelining_from_name(const std::string& name);
 const char* frame_pipelining_name(FramePipelining pipelining);
 
-struct FrameTiming {
-  double io_ms = 0;           // reading (or rendering) the radar frame: not part of the pipeline
-  double odometry_ms = 0;     // ICP radar odometry
-  double inputs_ms = 0;       // scan to cartesian + map crop at the model's size
-  double measurement_ms = 0;  // the measurement model (networks or MAD)
-  double filter_ms = 0;       // predict + update
-  double search_ms = 0;       // large-offset search of a recovery (0 on most frames)
-  // The loop's elapsed time for this frame, from the previous frame's estimate to this one's:
-  // everything above, io included, less what ran on the second thread while the loop measured.
-  double wall_ms = 0;
-  double pipeline_ms() const {
-    return odometry_ms + inputs_ms + measurement_ms + filter_ms + search_ms;
-  }
-};
-
-struct TrackRecord {
-  std::vector<Pose2> estimates, gt;  // per frame, map frame
-  std::vector<Eigen::Matrix3d> covariances;
-  std::vector<double> nis;      // Kalman updates only
-  std::vector<int> recoveries;  // frames where the large-offset search restarted the filter
-  std::vector<FrameTiming> timings;
-};
-
 struct TrackSequenceOptions {
   int first_frame = 0, end_frame = 0;  // frames [first, end); the filter starts at first's GT
   OdometrySource odometry = OdometrySource::kIcp;
@@ -82,6 +62,12 @@ struct TrackSequenceOptions {
   // At this frame the state jumps by `kidnap` in the last estimate's body frame (-1: never).
   int kidnap_frame = -1;
   Pose2 kidnap;
+  // Every `checkpoint_every` frames (0: never) the loop hands its whole state to
+  // `on_checkpoint`; given `resume`, it continues from such a state instead of first_frame and
+  // returns the record of a run that was never interrupted, bit for bit (timings aside).
+  int checkpoint_every = 0;
+  std::function<void(const TrackCheckpoint&)> on_checkpoint;
+  const TrackCheckpoint* resume = nullptr;
 };
 
 // `model` may be null for the odometry-only filter; `progress` may be null. With kOverlapped,

@@ -57,7 +57,7 @@ struct TrainingOptions {
   // (the marginals' variances) as well as through its mean. The release stops it there.
   bool l3_covariance_gradient = true;
   // Stage l3: "det" (the paper's L3, with config.l3_det_weight) | "nll" (Mahalanobis + log det;
-  // see nn::l3_loss).
+  // see l3_loss).
   std::string l3_form = "det";
   // The gradient's global L2 norm is clipped to this before each step (0: no clipping).
   double max_grad_norm = 0.0;
