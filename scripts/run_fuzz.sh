@@ -44,7 +44,8 @@ case "$budget" in
   *s) limit=(-max_total_time="${budget%s}") ;;
   *) limit=(-runs="$budget") ;;
 esac
-mkdir -p "$out/artifacts" "$out/logs"
+# Findings are this run's: an earlier run's artifacts would count again.
+rm -rf "$out/artifacts"; mkdir -p "$out/artifacts" "$out/logs"
 # The targets write each input to a scratch file: on tmpfs that is 4x faster than on disk. A
 # smaller ASan quarantine and allocation context halve the time of the readers' allocations.
 [ -d /dev/shm ] && [ -w /dev/shm ] && export TMPDIR=/dev/shm

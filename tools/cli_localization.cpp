@@ -1,4 +1,5 @@
 // CLI11 wiring of the localization subcommands: train, track and search.
+#include <map>
 #include <memory>
 
 #include "cli_registry.hpp"
@@ -48,8 +49,11 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
       ->add_option("--l3-form", ta->l3_form,
                    "Stage l3 loss: det (the paper's, beta det Sigma) | nll (Mahalanobis + log det "
                    "Sigma)")
-      ->check(CLI::IsMember({"det", "nll"}))
-      ->capture_default_str();
+      ->transform(
+          CLI::CheckedTransformer(std::map<std::string, core::L3Form>{{"det", core::L3Form::kDet},
+                                                                      {"nll", core::L3Form::kNll}})
+              .description("det|nll"))
+      ->default_str("det");
   train
       ->add_option("--radar-lr-scale", ta->radar_lr_scale,
                    "The radar branch's (F_m, F_r) learning rate relative to --lr; 0 freezes it")
@@ -72,8 +76,11 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
       ->add_option("--patch-init", ta->patch_init,
                    "Start of a patch network not in --init: mismatch (each candidate scored by "
                    "its own difference channel) | random")
-      ->check(CLI::IsMember({"mismatch", "random"}))
-      ->capture_default_str();
+      ->transform(CLI::CheckedTransformer(std::map<std::string, core::training::PatchInit>{
+                                              {"mismatch", core::training::PatchInit::kMismatch},
+                                              {"random", core::training::PatchInit::kRandom}})
+                      .description("mismatch|random"))
+      ->default_str("mismatch");
   train->add_flag("--resume", ta->resume, "Continue from OUT's checkpoint");
   train->add_flag("--quiet", ta->quiet, kQuietHelp);
   out.push_back({train, [ta] { return run_train(*ta); }});

@@ -1,9 +1,10 @@
 #include "rall/core/model_config.hpp"
 
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <stdexcept>
+
+#include "rall/base/json_reader.hpp"
 
 namespace rall::core {
 
@@ -116,79 +117,59 @@ nlohmann::json to_json(const ModelConfig& c) {
           {"scan_filter_min_range_m", c.scan_filter.min_range_m}};
 }
 
-namespace {
-
-template <typename T>
-void read_key(const nlohmann::json& j, const std::string& key, T& value,
-              const std::string& source) {
-  try {
-    value = j.at(key).get<T>();
-  } catch (const nlohmann::json::exception&) {
-    throw std::invalid_argument(source + ": key '" + key + "' has the wrong type (" +
-                                j.at(key).dump() + ")");
-  }
-}
-
-}  // namespace
-
 ModelConfig config_from_json(const nlohmann::json& j, const std::string& source) {
-  if (!j.is_object()) throw std::invalid_argument(source + ": a config must be a JSON object");
-  const std::set<std::string> known = [] {
+  base::JsonObjectReader r(j, source);
+  static const std::set<std::string> known = [] {
     std::set<std::string> keys;
     const nlohmann::json defaults = to_json(ModelConfig{});
     for (const auto& [k, v] : defaults.items()) keys.insert(k);
     return keys;
   }();
-  for (const auto& [key, value] : j.items()) {
-    if (!known.count(key)) throw std::invalid_argument(source + ": unknown key '" + key + "'");
-  }
+  r.require_known(known);
   std::string preset = "paper";
-  if (j.contains("preset")) read_key(j, "preset", preset, source);
-  ModelConfig c = preset_config(preset);
-  auto maybe = [&](const char* key, auto& field) {
-    if (j.contains(key)) read_key(j, key, field, source);
-  };
-  maybe("image_px", c.image_px);
-  maybe("res_m_per_px", c.res_m_per_px);
-  maybe("offset_range_m", c.offset_range_m);
-  maybe("offset_range_deg", c.offset_range_deg);
-  maybe("offset_steps", c.offset_steps);
-  maybe("patch_grid", c.patch_grid);
-  if (j.contains("sampling")) {
-    std::string s;
-    read_key(j, "sampling", s, source);
-    if (s != "nearest" && s != "bilinear")
-      throw std::invalid_argument(source + ": key 'sampling' must be \"nearest\" or \"bilinear\"");
-    c.sampling = s == "nearest" ? Sampling::kNearest : Sampling::kBilinear;
+  r.read("preset", preset);
+  ModelConfig c;
+  try {
+    c = preset_config(preset);
+  } catch (const std::invalid_argument& e) {
+    r.fail("preset", e.what());
   }
-  maybe("use_mask_net", c.use_mask_net);
-  maybe("use_patch_net", c.use_patch_net);
-  maybe("patch_norm", c.patch_norm);
-  maybe("l1_weight", c.l1_weight);
-  maybe("l2_trans_weight", c.l2_trans_weight);
-  maybe("l2_rot_weight_per_deg2", c.l2_rot_weight_per_deg2);
-  maybe("l3_det_weight", c.l3_det_weight);
-  maybe("odom_sigma_m", c.odom_sigma_m);
-  maybe("odom_sigma_deg", c.odom_sigma_deg);
-  maybe("l3_run_frames", c.l3_run_frames);
-  maybe("threads", c.threads);
-  maybe("device", c.device);
-  if (j.contains("scan_filter")) {
-    std::string name;
-    read_key(j, "scan_filter", name, source);
+  r.read("image_px", c.image_px);
+  r.read("res_m_per_px", c.res_m_per_px);
+  r.read("offset_range_m", c.offset_range_m);
+  r.read("offset_range_deg", c.offset_range_deg);
+  r.read("offset_steps", c.offset_steps);
+  r.read("patch_grid", c.patch_grid);
+  std::string sampling;
+  if (r.read_choice("sampling", sampling, {"nearest", "bilinear"}))
+    c.sampling = sampling == "nearest" ? Sampling::kNearest : Sampling::kBilinear;
+  r.read("use_mask_net", c.use_mask_net);
+  r.read("use_patch_net", c.use_patch_net);
+  r.read("patch_norm", c.patch_norm);
+  r.read("l1_weight", c.l1_weight);
+  r.read("l2_trans_weight", c.l2_trans_weight);
+  r.read("l2_rot_weight_per_deg2", c.l2_rot_weight_per_deg2);
+  r.read("l3_det_weight", c.l3_det_weight);
+  r.read("odom_sigma_m", c.odom_sigma_m);
+  r.read("odom_sigma_deg", c.odom_sigma_deg);
+  r.read("l3_run_frames", c.l3_run_frames);
+  r.read("threads", c.threads);
+  r.read("device", c.device);
+  std::string filter;
+  if (r.read("scan_filter", filter)) {
     try {
-      c.scan_filter.kind = scan_filter_from_name(name);
+      c.scan_filter.kind = scan_filter_from_name(filter);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(source + ": key 'scan_filter': " + e.what());
+      r.fail("scan_filter", e.what());
     }
   }
-  maybe("scan_filter_k", c.scan_filter.k);
-  maybe("scan_filter_min_intensity", c.scan_filter.min_intensity);
-  maybe("scan_filter_min_range_m", c.scan_filter.min_range_m);
+  r.read("scan_filter_k", c.scan_filter.k);
+  r.read("scan_filter_min_intensity", c.scan_filter.min_intensity);
+  r.read("scan_filter_min_range_m", c.scan_filter.min_range_m);
   try {
     validate(c);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(source + ": " + e.what());
+    r.fail("", e.what());
   }
   return c;
 }
@@ -201,14 +182,7 @@ ModelConfig load_config(const std::string& preset_or_path) {
                                 "' is neither a preset (paper, release, quick, ablation-3, "
                                 "ablation-9) nor a config file");
   }
-  std::ifstream in(preset_or_path);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(preset_or_path + ": not valid JSON: " + e.what());
-  }
-  return config_from_json(j, preset_or_path);
+  return config_from_json(base::read_json_file(preset_or_path), preset_or_path);
 }
 
 }  // namespace rall::core

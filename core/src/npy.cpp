@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "rall/base/atomic_write.hpp"
+
 namespace rall::core {
 
 NpyArray read_npy(const std::filesystem::path& path) {
@@ -83,20 +85,14 @@ void write_npy(const std::filesystem::path& path, const NpyArray& array) {
   header.append((64 - unpadded % 64) % 64, ' ');
   header.push_back('\n');
 
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  base::write_atomically(path, [&](std::ostream& out) {
     out.write("\x93NUMPY\x01\x00", 8);
     const uint16_t len = static_cast<uint16_t>(header.size());
     const char len_bytes[2] = {static_cast<char>(len & 0xFF), static_cast<char>(len >> 8)};
     out.write(len_bytes, 2);
     out.write(header.data(), static_cast<std::streamsize>(header.size()));
     out.write(reinterpret_cast<const char*>(array.data.data()), count * 4);
-    if (!out) throw std::runtime_error("write failed for " + tmp.string());
-  }
-  std::filesystem::rename(tmp, path);
+  });
 }
 
 }  // namespace rall::core

@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "rall/base/atomic_write.hpp"
+
 namespace rall::core {
 
 namespace {
@@ -118,11 +120,7 @@ void write_safetensors(const std::filesystem::path& path, const SafetensorsFile&
   std::string text = header.dump();
   while ((8 + text.size()) % 8 != 0) text.push_back(' ');  // keep the data 8-byte aligned
 
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  base::write_atomically(path, [&](std::ostream& out) {
     const uint64_t len = text.size();
     unsigned char le[8];
     for (int i = 0; i < 8; ++i) le[i] = static_cast<unsigned char>((len >> (8 * i)) & 0xFF);
@@ -132,9 +130,7 @@ void write_safetensors(const std::filesystem::path& path, const SafetensorsFile&
       out.write(reinterpret_cast<const char*>(blob.bytes.data()),
                 static_cast<std::streamsize>(blob.bytes.size()));
     }
-    if (!out) throw std::runtime_error("write failed for " + tmp.string());
-  }
-  std::filesystem::rename(tmp, path);
+  });
 }
 
 }  // namespace rall::core

@@ -147,14 +147,14 @@ double l3_at_scale(double c, L3Form form) {
 
 TEST(L3Loss, NllFormIsMahalanobisPlusLogDetAndBestWhereTheCovarianceFitsTheError) {
   const double log_det = std::log(0.09 * 0.04 * 1e-4);
-  EXPECT_NEAR(l3_at_scale(1.0, L3Form::nll), 3.0 + log_det, 1e-9);
-  EXPECT_NEAR(l3_at_scale(2.0, L3Form::det), 1.5 + 10.0 * 8.0 * 0.09 * 0.04 * 1e-4, 1e-9);
-  EXPECT_LT(l3_at_scale(1.0, L3Form::nll), l3_at_scale(0.8, L3Form::nll));
-  EXPECT_LT(l3_at_scale(1.0, L3Form::nll), l3_at_scale(1.25, L3Form::nll));
+  EXPECT_NEAR(l3_at_scale(1.0, L3Form::kNll), 3.0 + log_det, 1e-9);
+  EXPECT_NEAR(l3_at_scale(2.0, L3Form::kDet), 1.5 + 10.0 * 8.0 * 0.09 * 0.04 * 1e-4, 1e-9);
+  EXPECT_LT(l3_at_scale(1.0, L3Form::kNll), l3_at_scale(0.8, L3Form::kNll));
+  EXPECT_LT(l3_at_scale(1.0, L3Form::kNll), l3_at_scale(1.25, L3Form::kNll));
   // The paper's form with beta = 10 still falls as the covariance grows past the error.
-  EXPECT_LT(l3_at_scale(4.0, L3Form::det), l3_at_scale(1.0, L3Form::det));
+  EXPECT_LT(l3_at_scale(4.0, L3Form::kDet), l3_at_scale(1.0, L3Form::kDet));
   EXPECT_THROW(l3_form_from_name("logdet"), std::invalid_argument);
-  EXPECT_EQ(l3_form_from_name("nll"), L3Form::nll);
+  EXPECT_EQ(l3_form_from_name("nll"), L3Form::kNll);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rall/base/input_error.hpp"
 #include "rall/core/map_info.hpp"
 
 namespace rall::core {
@@ -29,13 +30,13 @@ class MapJson : public ::testing::Test {
     return p;
   }
 
-  // Expects read_map_json to throw a runtime_error whose message names the file and
+  // Expects read_map_json to throw an InputError whose message names the file and
   // contains every given fragment.
   void expect_error(const fs::path& path, std::initializer_list<const char*> fragments) {
     try {
       read_map_json(path);
       ADD_FAILURE() << "no exception for " << path;
-    } catch (const std::runtime_error& e) {
+    } catch (const rall::base::InputError& e) {
       const std::string what = e.what();
       EXPECT_NE(what.find(path.string()), std::string::npos) << what;
       for (const char* f : fragments) EXPECT_NE(what.find(f), std::string::npos) << what;
@@ -92,50 +93,50 @@ TEST_F(MapJson, NotAnObject) {
 
 TEST_F(MapJson, MissingKeys) {
   expect_error(write("a.json", R"({"res_m": 0.25, "convention_abcd": [0, 0, 0, 0]})"),
-               {"missing key", "\"image\""});
+               {"missing", "'image'"});
   expect_error(write("b.json", R"({"image": "x.png", "convention_abcd": [0, 0, 0, 0]})"),
-               {"missing key", "\"res_m\""});
+               {"missing", "'res_m'"});
   expect_error(write("c.json", R"({"image": "x.png", "res_m": 0.25})"),
-               {"missing key", "\"convention_abcd\""});
+               {"missing", "'convention_abcd'"});
 }
 
 TEST_F(MapJson, UnknownKey) {
   expect_error(write("u.json", R"({"image": "x.png", "res_m": 0.25,
                                    "convention_abcd": [0, 0, 0, 0], "resolution": 1})"),
-               {"unknown key", "\"resolution\""});
+               {"unknown key", "'resolution'"});
 }
 
 TEST_F(MapJson, WrongTypes) {
   expect_error(write("t1.json", R"({"image": 5, "res_m": 0.25, "convention_abcd": [0, 0, 0, 0]})"),
-               {"\"image\"", "string"});
+               {"'image'", "string"});
   expect_error(write("t2.json", R"({"image": "", "res_m": 0.25, "convention_abcd": [0, 0, 0, 0]})"),
-               {"\"image\"", "non-empty"});
+               {"'image'", "non-empty"});
   expect_error(
       write("t3.json", R"({"image": "x.png", "res_m": "0.25", "convention_abcd": [0, 0, 0, 0]})"),
-      {"\"res_m\"", "number"});
+      {"'res_m'", "number"});
   expect_error(
       write("t4.json", R"({"image": "x.png", "res_m": true, "convention_abcd": [0, 0, 0, 0]})"),
-      {"\"res_m\"", "number"});
+      {"'res_m'", "number"});
   expect_error(
       write("t5.json", R"({"image": "x.png", "res_m": 0.25, "convention_abcd": [0, 0, 0]})"),
-      {"\"convention_abcd\"", "4 numbers"});
+      {"'convention_abcd'", "4 numbers"});
   expect_error(
       write("t6.json", R"({"image": "x.png", "res_m": 0.25, "convention_abcd": [0, "0", 0, 0]})"),
-      {"\"convention_abcd\"", "4 numbers"});
+      {"'convention_abcd'", "4 numbers"});
   expect_error(write("t7.json", R"({"image": "x.png", "res_m": 0.25, "convention_abcd": 4})"),
-               {"\"convention_abcd\"", "4 numbers"});
+               {"'convention_abcd'", "4 numbers"});
 }
 
 TEST_F(MapJson, BadValues) {
   expect_error(
       write("v1.json", R"({"image": "x.png", "res_m": 0, "convention_abcd": [0, 0, 0, 0]})"),
-      {"\"res_m\"", "> 0"});
+      {"'res_m'", "> 0"});
   expect_error(
       write("v2.json", R"({"image": "x.png", "res_m": -0.25, "convention_abcd": [0, 0, 0, 0]})"),
-      {"\"res_m\"", "> 0"});
+      {"'res_m'", "> 0"});
   expect_error(
       write("v3.json", R"({"image": "x.png", "res_m": 0.25, "convention_abcd": [0.1, 0, 0, 0]})"),
-      {"\"convention_abcd\"", "whole multiple"});
+      {"'convention_abcd'", "whole multiple"});
 }
 
 TEST_F(MapJson, WriteRejectsBadInfo) {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "rall/base/input_error.hpp"
 #include "rall/core/model_config.hpp"
 
 using namespace rall::core;
@@ -43,7 +44,7 @@ TEST(ModelConfig, RejectsUnknownKeysBadTypesAndBadValuesByName) {
   auto message = [](const nlohmann::json& j) {
     try {
       config_from_json(j, "my.json");
-    } catch (const std::invalid_argument& e) {
+    } catch (const rall::base::InputError& e) {
       return std::string(e.what());
     }
     return std::string();

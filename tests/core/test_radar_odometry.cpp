@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "polar_sweep.hpp"
+#include "rall/base/input_error.hpp"
 #include "rall/core/odometry/icp.hpp"
 #include "rall/core/odometry/radar_features.hpp"
 #include "rall/core/odometry/radar_odometry.hpp"
@@ -349,7 +350,7 @@ TEST(RadarOdometryParams, JsonRoundTripsAndRejectsUnknownKeysByName) {
   auto message = [](const nlohmann::json& bad) {
     try {
       core::radar_odometry_params_from_json(bad, "odo.json");
-    } catch (const std::invalid_argument& e) {
+    } catch (const base::InputError& e) {
       return std::string(e.what());
     }
     return std::string("no error");

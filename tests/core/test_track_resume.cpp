@@ -134,6 +134,11 @@ TEST(TrackCheckpointFile, RoundTripsAndNamesTheFileItCannotRead) {
   } catch (const rall::base::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.cbor"), std::string::npos) << e.what();
   }
+  // A declared array of 2^64 - 1 elements (a fuzzing finding: from_cbor throws even when asked
+  // not to).
+  std::ofstream(dir / "huge.cbor", std::ios::binary)
+      << std::string("\x9b\xff\xff\xff\xff\xff\xff\xff\xff", 9);
+  EXPECT_THROW(read_track_checkpoint(dir / "huge.cbor"), rall::base::InputError);
   nlohmann::json short_record = to_json(c);
   short_record["gt"].erase(0);
   EXPECT_THROW(track_checkpoint_from_json(short_record, "short"), std::invalid_argument);

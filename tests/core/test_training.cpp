@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "block_map.hpp"
+#include "rall/base/input_error.hpp"
 #include "rall/core/filter/kalman_tracker.hpp"
 #include "rall/core/model_inputs.hpp"
 #include "rall/core/tracking/measurement_model.hpp"
@@ -106,14 +107,14 @@ TEST(ModelInputs, AreaDownsampleAveragesBlocks) {
 TEST(TrainingOptions, RoundTripDefaultMissingKeysAndRefuseUnknownOnes) {
   training::TrainingOptions o;
   o.stage = training::TrainingStage::kL3;
-  o.l3_form = "nll";
+  o.l3_form = L3Form::kNll;
   o.l3_covariance_gradient = false;
   o.max_grad_norm = 2.5;
   const auto back = training::training_options_from_json(training::to_json(o), "t.json");
   EXPECT_EQ(training::to_json(back), training::to_json(o));
   // A record from before these options: the defaults.
   const auto old = training::training_options_from_json({{"stage", "l3"}}, "old.json");
-  EXPECT_EQ(old.l3_form, "det");
+  EXPECT_EQ(old.l3_form, L3Form::kDet);
   EXPECT_TRUE(old.l3_covariance_gradient);
   EXPECT_EQ(old.max_grad_norm, 0.0);
   EXPECT_EQ(old.stage, training::TrainingStage::kL3);
@@ -121,20 +122,21 @@ TEST(TrainingOptions, RoundTripDefaultMissingKeysAndRefuseUnknownOnes) {
   try {
     training::training_options_from_json({{"stage", "l4"}}, "stage.json");
     FAIL() << "an unknown stage was accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("stage.json: training stage must be identity, l12 or l3"),
+  } catch (const rall::base::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "stage.json: key 'stage': training stage must be identity, l12 or l3"),
               std::string::npos)
         << e.what();
   }
   try {
     training::training_options_from_json({{"l3_from", "nll"}}, "typo.json");
     FAIL() << "an unknown key was accepted";
-  } catch (const std::invalid_argument& e) {
+  } catch (const rall::base::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("typo.json: unknown key 'l3_from'"), std::string::npos)
         << e.what();
   }
   EXPECT_THROW(training::training_options_from_json({{"max_grad_norm", "big"}}, "t.json"),
-               std::invalid_argument);
+               rall::base::InputError);
 }
 
 TEST(Trainer, ResumedRunRepeatsTheUninterruptedLosses) {
@@ -196,7 +198,7 @@ TEST(Trainer, StageL3RunsThroughTheFilter) {
   EXPECT_GT(std::abs(detached[1]["loss"].get<double>() - through[1]["loss"].get<double>()), 1e-9);
   // The nll form: log det of an updated covariance (below P0 = I) is negative, β det positive.
   auto nll_options = o;
-  nll_options.l3_form = "nll";
+  nll_options.l3_form = L3Form::kNll;
   const auto nll = run("nll", nll_options);
   EXPECT_LT(nll[0]["l3"].get<double>(), through[0]["l3"].get<double>());
   EXPECT_DOUBLE_EQ(nll[0]["l1"].get<double>(), through[0]["l1"].get<double>());
@@ -262,7 +264,7 @@ TEST(Trainer, MismatchInitNeedsFrozenBatchNormAndBeatsRandomInitAtStepZero) {
   training::train(c, warm, data, {root / "identity", "", true, false, true});
   auto error_at_zero = [&](const std::string& init) {
     auto o = few_steps(1);
-    o.patch_init = init;
+    o.patch_init = training::patch_init_from_name(init);
     o.validation_samples = 16;
     training::train(c, o, data,
                     {root / init, root / "identity" / "model.safetensors", true, false, true});
@@ -271,7 +273,7 @@ TEST(Trainer, MismatchInitNeedsFrozenBatchNormAndBeatsRandomInitAtStepZero) {
   const double mismatch = error_at_zero("mismatch"), random = error_at_zero("random");
   EXPECT_LT(mismatch, 0.7 * random) << "mismatch " << mismatch << ", random " << random;
   auto o = few_steps(1);
-  o.patch_init = "mismatch";
+  o.patch_init = training::PatchInit::kMismatch;
   c.patch_norm = "sample";
   EXPECT_THROW(training::train(c, o, data, {root / "bad", "", true, false, true}),
                std::invalid_argument);

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rall/base/input_error.hpp"
 #include "rall/datasets/radar_texture_stats.hpp"
 #include "rall/sim/radar_simulator.hpp"
 #include "rall/sim/sim_params.hpp"
@@ -171,11 +172,11 @@ TEST(SimParams, JsonRoundTripAndUnknownKeys) {
   p.subrays_per_azimuth = 3;
   const auto back = sim::sim_params_from_json(sim::to_json(p));
   EXPECT_EQ(sim::to_json(back), sim::to_json(p));
-  EXPECT_THROW(sim::sim_params_from_json({{"gain_dB", 3}}), std::invalid_argument);
+  EXPECT_THROW(sim::sim_params_from_json({{"gain_dB", 3}}), base::InputError);
   try {
     sim::sim_params_from_json({{"structure_transmission", 2.0}});
     FAIL();
-  } catch (const std::invalid_argument& e) {
+  } catch (const base::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("structure_transmission"), std::string::npos);
   }
 }
@@ -237,6 +238,6 @@ TEST(SimParams, SpeckleKernelByName) {
   p.speckle_kernel = sim::SpeckleKernel::kReference;
   EXPECT_EQ(sim::sim_params_from_json(sim::to_json(p)).speckle_kernel,
             sim::SpeckleKernel::kReference);
-  EXPECT_THROW(sim::sim_params_from_json({{"speckle_kernel", "fast"}}), std::invalid_argument);
-  EXPECT_THROW(sim::sim_params_from_json({{"speckle_kernel", 1}}), std::invalid_argument);
+  EXPECT_THROW(sim::sim_params_from_json({{"speckle_kernel", "fast"}}), base::InputError);
+  EXPECT_THROW(sim::sim_params_from_json({{"speckle_kernel", 1}}), base::InputError);
 }

@@ -13,6 +13,7 @@
 #include <unistd.h>
 #include <opencv2/imgproc.hpp>
 
+#include "rall/base/input_error.hpp"
 #include "rall/core/map_info.hpp"
 #include "rall/datasets/png_file.hpp"
 #include "rall/metrics/kitti_drift.hpp"
@@ -314,7 +315,7 @@ TEST(WorldParams, JsonRoundTripAndRefusals) {
   auto message = [](const nlohmann::json& doc) {
     try {
       rall::sim::world_params_from_json(doc, "w.json");
-    } catch (const std::invalid_argument& e) {
+    } catch (const rall::base::InputError& e) {
       return std::string(e.what());
     }
     return std::string("no error");

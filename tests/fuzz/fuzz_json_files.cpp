@@ -16,9 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   const auto path = fuzz::write_input(data, size, ".json");
   fuzz::refused_is_fine([&] { datasets::read_sequence_json(path); });
   fuzz::refused_is_fine([&] { core::read_map_json(path); });
-  const nlohmann::json cbor = nlohmann::json::from_cbor(data, data + size, true, false);
-  if (!cbor.is_discarded())
-    fuzz::refused_is_fine([&] { core::track_checkpoint_from_json(cbor, "fuzz"); });
+  fuzz::refused_is_fine([&] { core::read_track_checkpoint(path); });
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(data, data + size);

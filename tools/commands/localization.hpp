@@ -5,12 +5,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rall/core/training/trainer.hpp"
+
 namespace rall::tools {
 
 struct TrainArgs {
   std::string stage = "l12", preset = "quick", train, train_frames = "0:7580", val_frames;
   std::string init, out;
-  std::string patch_init = "mismatch";
+  core::training::PatchInit patch_init = core::training::PatchInit::kMismatch;
   bool init_full_model = false;
   long long steps = 20000;
   int threads = 2, batch = 1;
@@ -19,7 +21,7 @@ struct TrainArgs {
   double radar_lr_scale = 1.0;
   std::string augment = "none";
   bool l3_detach_covariance = false;
-  std::string l3_form = "det";
+  core::L3Form l3_form = core::L3Form::kDet;
   unsigned long long seed = 1;
   long long validate_every = 500, checkpoint_every = 100;
   int validation_samples = 48;

@@ -6,6 +6,7 @@
 
 #include "commands/commands.hpp"
 #include "rall/base/atomic_write.hpp"
+#include "rall/base/json_reader.hpp"
 #include "rall/core/odometry/radar_odometry.hpp"
 #include "rall/core/progress.hpp"
 #include "rall/datasets/pose_file.hpp"
@@ -22,9 +23,7 @@ namespace {
 
 core::RadarOdometryParams load_odometry_params(const std::string& path) {
   if (path.empty()) return {};
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the odometry parameters");
-  return core::radar_odometry_params_from_json(nlohmann::json::parse(in), path);
+  return core::radar_odometry_params_from_json(base::read_json_file(path), path);
 }
 
 }  // namespace

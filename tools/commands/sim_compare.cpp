@@ -14,14 +14,7 @@
 namespace rall::tools {
 
 sim::RadarSimParams load_sim_params(const std::string& path) {
-  if (path.empty()) return {};
-  std::ifstream in(path);
-  if (!in) throw base::InputError(path + ": cannot open the simulator parameters");
-  try {
-    return sim::sim_params_from_json(nlohmann::json::parse(in));
-  } catch (const std::exception& e) {  // a parse error, or a key out of its range or set
-    throw base::InputError(path + ": " + e.what());
-  }
+  return path.empty() ? sim::RadarSimParams{} : sim::load_sim_params(path);
 }
 
 namespace {

@@ -116,15 +116,9 @@ torch::Tensor l3_loss(const torch::Tensor& estimates, const torch::Tensor& covar
   const torch::Tensor e = wrap_theta(estimates - truth);
   const torch::Tensor solved = torch::linalg_solve(covariances, e.unsqueeze(3)).squeeze(3);
   const torch::Tensor mahalanobis = (e * solved).sum(2);
-  if (form == L3Form::nll)
+  if (form == L3Form::kNll)
     return (mahalanobis + std::get<1>(torch::linalg_slogdet(covariances))).mean();
   return (mahalanobis + det_weight * torch::linalg_det(covariances)).mean();
-}
-
-L3Form l3_form_from_name(const std::string& name) {
-  if (name == "det") return L3Form::det;
-  if (name == "nll") return L3Form::nll;
-  throw std::invalid_argument("L3 form must be det or nll, got '" + name + "'");
 }
 
 torch::Tensor diagonal_covariance(double sigma_xy_m, double sigma_theta_rad, torch::Dtype dtype) {

@@ -1,9 +1,9 @@
 // RadarOdometryParams: validation and JSON in/out (angles in degrees at this boundary).
 #include <cmath>
-#include <set>
 #include <stdexcept>
 #include <string>
 
+#include "rall/base/json_reader.hpp"
 #include "rall/core/odometry/radar_odometry.hpp"
 
 namespace rall::core {
@@ -27,59 +27,11 @@ const char* kernel_name(RobustKernel k) {
   return "none";
 }
 
-// Reads the keys of one JSON object, rejecting those not in the defaults' JSON.
-class ObjectReader {
- public:
-  ObjectReader(const nlohmann::json& j, const nlohmann::json& defaults, std::string prefix,
-               const std::string& source)
-      : j_(j), prefix_(std::move(prefix)), source_(source) {
-    if (!j.is_object())
-      throw std::invalid_argument(
-          source + ": " +
-          (prefix_.empty() ? "the parameters" : "'" + prefix_.substr(0, prefix_.size() - 1) + "'") +
-          " must be a JSON object");
-    for (const auto& [key, value] : j.items())
-      if (!defaults.contains(key))
-        throw std::invalid_argument(source + ": unknown key '" + prefix_ + key + "'");
-  }
-
-  template <typename T>
-  void read(const char* key, T& value) const {
-    if (!j_.contains(key)) return;
-    try {
-      value = j_.at(key).get<T>();
-    } catch (const nlohmann::json::exception&) {
-      fail(key, "has the wrong type (" + j_.at(key).dump() + ")");
-    }
-  }
-  void read_deg(const char* key, double& rad) const {
-    double deg = rad * kDegPerRad;
-    read(key, deg);
-    rad = deg / kDegPerRad;
-  }
-  std::string read_choice(const char* key, const std::string& current,
-                          const std::set<std::string>& allowed) const {
-    std::string value = current;
-    read(key, value);
-    if (!allowed.count(value)) {
-      std::string names;
-      for (const auto& a : allowed) names += (names.empty() ? "" : ", ") + a;
-      fail(key, "must be one of " + names + ", got \"" + value + "\"");
-    }
-    return value;
-  }
-  const nlohmann::json* child(const char* key) const {
-    return j_.contains(key) ? &j_.at(key) : nullptr;
-  }
-  [[noreturn]] void fail(const char* key, const std::string& what) const {
-    throw std::invalid_argument(source_ + ": key '" + prefix_ + key + "' " + what);
-  }
-
- private:
-  const nlohmann::json& j_;
-  std::string prefix_;
-  const std::string& source_;
-};
+// Angles are degrees in the file, radians in the struct.
+void read_deg(base::JsonObjectReader& r, const std::string& key, double& rad) {
+  double deg = rad * kDegPerRad;
+  if (r.read(key, deg)) rad = deg / kDegPerRad;
+}
 
 nlohmann::json features_json(const RadarFeatureParams& f) {
   return {{"max_points_per_azimuth", f.max_points_per_azimuth},
@@ -110,7 +62,7 @@ nlohmann::json icp_json(const IcpParams& p) {
 }
 
 void read_features(const nlohmann::json& j, RadarFeatureParams& f, const std::string& source) {
-  const ObjectReader r(j, features_json(f), "features.", source);
+  base::JsonObjectReader r(j, source, "features.");
   r.read("max_points_per_azimuth", f.max_points_per_azimuth);
   r.read("min_intensity", f.min_intensity);
   r.read("noise_sigmas", f.noise_sigmas);
@@ -118,16 +70,16 @@ void read_features(const nlohmann::json& j, RadarFeatureParams& f, const std::st
   r.read("min_range_m", f.min_range_m);
   r.read("max_range_m", f.max_range_m);
   r.read("grid_size_m", f.grid_size_m);
+  r.reject_unknown();
 }
 
 void read_icp(const nlohmann::json& j, IcpParams& p, const std::string& source) {
-  const ObjectReader r(j, icp_json(p), "icp.", source);
-  p.metric = r.read_choice("metric", metric_name(p.metric), {"point_to_line", "point_to_point"}) ==
-                     "point_to_line"
-                 ? IcpMetric::kPointToLine
-                 : IcpMetric::kPointToPoint;
-  const std::string kernel =
-      r.read_choice("kernel", kernel_name(p.kernel), {"none", "huber", "cauchy"});
+  base::JsonObjectReader r(j, source, "icp.");
+  std::string metric = metric_name(p.metric);
+  r.read_choice("metric", metric, {"point_to_line", "point_to_point"});
+  p.metric = metric == "point_to_line" ? IcpMetric::kPointToLine : IcpMetric::kPointToPoint;
+  std::string kernel = kernel_name(p.kernel);
+  r.read_choice("kernel", kernel, {"none", "huber", "cauchy"});
   p.kernel = kernel == "huber"    ? RobustKernel::kHuber
              : kernel == "cauchy" ? RobustKernel::kCauchy
                                   : RobustKernel::kNone;
@@ -135,7 +87,7 @@ void read_icp(const nlohmann::json& j, IcpParams& p, const std::string& source) 
   r.read("max_correspondence_m", p.max_correspondence_m);
   r.read("max_iterations_per_stage", p.max_iterations_per_stage);
   r.read("converge_translation_m", p.converge_translation_m);
-  r.read_deg("converge_rotation_deg", p.converge_rotation_rad);
+  read_deg(r, "converge_rotation_deg", p.converge_rotation_rad);
   r.read("normal_neighbours", p.normal_neighbours);
   r.read("normal_radius_m", p.normal_radius_m);
   r.read("max_line_eigen_ratio", p.max_line_eigen_ratio);
@@ -143,7 +95,8 @@ void read_icp(const nlohmann::json& j, IcpParams& p, const std::string& source) 
   r.read("min_correspondences", p.min_correspondences);
   r.read("covariance_scale", p.covariance_scale);
   r.read("covariance_floor_xy_m", p.covariance_floor_xy_m);
-  r.read_deg("covariance_floor_theta_deg", p.covariance_floor_theta_rad);
+  read_deg(r, "covariance_floor_theta_deg", p.covariance_floor_theta_rad);
+  r.reject_unknown();
 }
 
 }  // namespace
@@ -182,22 +135,23 @@ nlohmann::json to_json(const RadarOdometryParams& p) {
 RadarOdometryParams radar_odometry_params_from_json(const nlohmann::json& j,
                                                     const std::string& source) {
   RadarOdometryParams p;
-  const ObjectReader r(j, to_json(p), "", source);
+  base::JsonObjectReader r(j, source);
   if (const auto* f = r.child("features")) read_features(*f, p.features, source);
   if (const auto* i = r.child("icp")) read_icp(*i, p.icp, source);
   r.read("local_map_keyframes", p.local_map_keyframes);
   r.read("keyframe_translation_m", p.keyframe_translation_m);
-  r.read_deg("keyframe_rotation_deg", p.keyframe_rotation_rad);
+  read_deg(r, "keyframe_rotation_deg", p.keyframe_rotation_rad);
   r.read("motion_compensation", p.motion_compensation);
   r.read("constant_velocity", p.constant_velocity);
   r.read("search_range_m", p.search_range_m);
   r.read("search_spacing_m", p.search_spacing_m);
   r.read("fallback_sigma_xy_m", p.fallback_sigma_xy_m);
-  r.read_deg("fallback_sigma_theta_deg", p.fallback_sigma_theta_rad);
+  read_deg(r, "fallback_sigma_theta_deg", p.fallback_sigma_theta_rad);
+  r.reject_unknown();
   try {
     validate(p);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(source + ": " + e.what());
+    r.fail("", e.what());
   }
   return p;
 }

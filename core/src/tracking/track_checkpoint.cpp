@@ -96,7 +96,12 @@ TrackCheckpoint read_track_checkpoint(const std::filesystem::path& path) {
   if (!in) base::throw_input_error(path.string(), 0, "cannot be opened");
   const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
                                         std::istreambuf_iterator<char>());
-  const nlohmann::json j = nlohmann::json::from_cbor(bytes, true, false);
+  nlohmann::json j;
+  try {  // without exceptions from_cbor still throws on a declared size beyond any memory
+    j = nlohmann::json::from_cbor(bytes, true, false);
+  } catch (const nlohmann::json::exception&) {
+    j = nlohmann::json(nlohmann::json::value_t::discarded);
+  }
   if (j.is_discarded()) base::throw_input_error(path.string(), 0, "is not a CBOR track checkpoint");
   try {
     return track_checkpoint_from_json(j, path.string());

@@ -18,8 +18,7 @@ void save_checkpoint(const fs::path& out_dir, nn::RallNet& net, torch::optim::Op
                      const CheckpointState& state) {
   nn::save_model(out_dir / "checkpoint.safetensors", net);
   const fs::path optim = out_dir / "checkpoint.optim.pt";
-  torch::save(optimizer, optim.string() + ".tmp");
-  fs::rename(optim.string() + ".tmp", optim);
+  base::write_atomically(optim, [&optimizer](std::ostream& out) { torch::save(optimizer, out); });
   const nlohmann::json j = {{"step", state.step},
                             {"best_validation_error", state.best_validation_error},
                             {"best_step", state.best_step},

@@ -30,7 +30,6 @@ namespace {
 
 void check_inputs(const ModelConfig& config, const TrainingOptions& o, const TrainingData& data) {
   validate(config);
-  l3_form_from_name(o.l3_form);  // a bad name fails before any work
   if (o.steps < 1 || o.batch < 1 || o.checkpoint_every < 1 || o.validate_every < 1 ||
       o.lr_decay_every < 1 || o.validation_samples < 1 || o.threads < 1 ||
       !(o.learning_rate > 0.0) || !(o.patch_lr_scale > 0.0) || !(o.radar_lr_scale >= 0.0))
@@ -43,10 +42,8 @@ void check_inputs(const ModelConfig& config, const TrainingOptions& o, const Tra
                                 "': no training or no validation frames");
   if (!data.gt || !data.scan || !data.map_crop)
     throw std::invalid_argument("training data: gt, scan and map_crop are required");
-  if (o.patch_init != "random" && o.patch_init != "mismatch")
-    throw std::invalid_argument("patch_init must be random or mismatch, got '" + o.patch_init +
-                                "'");
-  if (o.patch_init == "mismatch" && (!config.use_patch_net || config.patch_norm != "frozen"))
+  if (o.patch_init == PatchInit::kMismatch &&
+      (!config.use_patch_net || config.patch_norm != "frozen"))
     throw std::invalid_argument(
         "patch_init mismatch needs the patch network with patch_norm frozen");
   if (o.stage == TrainingStage::kL3) {
@@ -69,36 +66,33 @@ bool plateaued(const TrainingOptions& o, const nlohmann::json& history, int64_t 
   return std::abs(error - before) < o.early_stop_change * before;
 }
 
-}  // namespace
-
-TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const TrainingData& data,
-                     const TrainingRun& run) {
-  check_inputs(config, o, data);
-  torch::set_num_threads(o.threads);
-  torch::manual_seed(o.seed);
-  fs::create_directories(run.out_dir);
-  if (has_checkpoint(run.out_dir) && !run.resume)
-    base::throw_input_error((run.out_dir / "checkpoint.json").string(), 0,
-                            "a killed run's checkpoint: pass --resume to continue it, or use "
-                            "another folder");
-
+// The network as the run starts it: new (the mismatch detector, when asked for), or from the
+// --init weights; a resumed run's weights come from its checkpoint afterwards.
+nn::RallNet initial_network(const ModelConfig& config, const TrainingOptions& o,
+                            const TrainingRun& run, bool resuming, bool fresh_patch_net) {
   nn::RallNet net(config);
-  const bool fresh_patch_net = run.init_weights.empty() || run.init_is_embedding_only;
-  const bool mismatch_init = fresh_patch_net && o.patch_init == "mismatch";
-  if (mismatch_init) net->patch_net->init_as_mismatch_detector();
-  if (!run.init_weights.empty() && !(run.resume && has_checkpoint(run.out_dir))) {
+  if (fresh_patch_net && o.patch_init == PatchInit::kMismatch)
+    net->patch_net->init_as_mismatch_detector();
+  if (!run.init_weights.empty() && !resuming) {
     if (run.init_is_embedding_only)
       nn::load_embedding_weights(net, run.init_weights);
     else
       net = load_full_model_as(run.init_weights, config);
   }
   net->set_training(true);
-  torch::optim::Adam optimizer = make_optimizer(net, o);
+  return net;
+}
 
+// Resuming: the checkpoint's state, refused when made with other options (but the free ones),
+// and the log cut back to its step. Otherwise a new state and log. Either way config.json and
+// training.json describe this run.
+CheckpointState start_or_resume(const ModelConfig& config, const TrainingOptions& o,
+                                const TrainingData& data, const TrainingRun& run, bool resuming,
+                                nn::RallNet& net, torch::optim::Adam& optimizer) {
   CheckpointState state;
   state.options = to_json(o);
   const fs::path log_path = run.out_dir / "log.jsonl";
-  if (run.resume && has_checkpoint(run.out_dir)) {
+  if (resuming) {
     state = load_checkpoint(run.out_dir, net, optimizer);
     nlohmann::json saved = state.options, now = to_json(o);
     for (const char* free_key : {"steps", "checkpoint_every", "validate_every", "threads"}) {
@@ -123,29 +117,132 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
                                              {"init_weights", run.init_weights.string()}}
                                       .dump(2) +
                                   "\n");
+  return state;
+}
 
-  // The validation set, drawn once and kept in memory.
+// The validation set, drawn once and kept in memory.
+std::vector<OffsetBatch> validation_batches(const ModelConfig& config, const TrainingOptions& o,
+                                            const TrainingData& data) {
   std::vector<OffsetBatch> validation;
-  {
-    const auto samples =
-        validation_samples(o.seed, o.validation_samples, data.validation_frames, config);
-    for (std::size_t i = 0; i < samples.size(); i += 8)
-      validation.push_back(make_offset_batch(
-          {samples.begin() + i, samples.begin() + std::min(samples.size(), i + 8)}, data));
-  }
+  const auto samples =
+      validation_samples(o.seed, o.validation_samples, data.validation_frames, config);
+  for (std::size_t i = 0; i < samples.size(); i += 8)
+    validation.push_back(make_offset_batch(
+        {samples.begin() + i, samples.begin() + std::min(samples.size(), i + 8)}, data));
+  return validation;
+}
 
-  auto prepare_l12 = [&](int64_t step) {
+// The frozen batch norm's statistics of a new similarity network, from 16 training samples
+// (and the mismatch detector's threshold and temperature). A loaded network keeps the
+// statistics its weights were trained with.
+void calibrate_new_similarity_net(nn::RallNet& net, const ModelConfig& config,
+                                  const TrainingOptions& o, const TrainingData& data) {
+  std::vector<OffsetBatch> calibration;
+  for (int b = 0; b < 4; ++b) {
     std::vector<OffsetSample> samples;
-    for (int b = 0; b < o.batch; ++b)
-      samples.push_back(training_sample(o.seed, step, b, data.train_frames, config));
-    return make_offset_batch(samples, data, /*augment=*/true);
-  };
-  auto prepare_l3 = [&](int64_t step) {
-    return make_run_batch(o.seed, step, o.batch, config, data);
-  };
+    for (int i = 0; i < 4; ++i)
+      samples.push_back(
+          training_sample(o.seed, (int64_t{1} << 40) + b, i, data.train_frames, config));
+    calibration.push_back(make_offset_batch(samples, data));
+  }
+  calibrate_batch_norm(net, calibration);
+  if (o.patch_init == PatchInit::kMismatch) {
+    net->patch_net->zero_threshold_batch_norm();
+    calibrate_mismatch_temperature(net, calibration);
+  }
+}
 
-  std::ofstream log(log_path, std::ios::app);
-  TrainingResult result;
+// The next step's batch is drawn on a second thread while this one trains.
+class BatchPrefetch {
+ public:
+  BatchPrefetch(const ModelConfig& config, const TrainingOptions& o, const TrainingData& data)
+      : config_(config), o_(o), data_(data) {}
+  ~BatchPrefetch() {
+    if (l12_.valid()) l12_.wait();
+    if (l3_.valid()) l3_.wait();
+  }
+  void start(int64_t step) {
+    if (o_.stage != TrainingStage::kL3)
+      l12_ = std::async(std::launch::async, [this, step] { return offset_batch(step); });
+    else
+      l3_ = std::async(std::launch::async, [this, step] {
+        return make_run_batch(o_.seed, step, o_.batch, config_, data_);
+      });
+  }
+  OffsetBatch take_offsets() { return l12_.get(); }
+  RunBatch take_runs() { return l3_.get(); }
+
+ private:
+  OffsetBatch offset_batch(int64_t step) const {
+    std::vector<OffsetSample> samples;
+    for (int b = 0; b < o_.batch; ++b)
+      samples.push_back(training_sample(o_.seed, step, b, data_.train_frames, config_));
+    return make_offset_batch(samples, data_, /*augment=*/true);
+  }
+  const ModelConfig& config_;
+  const TrainingOptions& o_;
+  const TrainingData& data_;
+  std::future<OffsetBatch> l12_;
+  std::future<RunBatch> l3_;
+};
+
+// One optimisation step; returns its log entry (without validation).
+nlohmann::json optimisation_step(nn::RallNet& net, torch::optim::Adam& optimizer,
+                                 BatchPrefetch& prefetch, int64_t step, const TrainingOptions& o,
+                                 const TrainingData& data) {
+  const auto t0 = std::chrono::steady_clock::now();
+  set_learning_rate(optimizer, learning_rate_at(o, step), o);
+  StepLosses losses;
+  if (o.stage != TrainingStage::kL3) {
+    const OffsetBatch batch = prefetch.take_offsets();
+    if (step + 1 < o.steps) prefetch.start(step + 1);
+    losses = o.stage == TrainingStage::kL12 ? l12_step(net, batch) : identity_step(net, batch);
+  } else {
+    const RunBatch runs = prefetch.take_runs();
+    if (step + 1 < o.steps) prefetch.start(step + 1);
+    losses = l3_step(net, runs, data, o);
+  }
+  optimizer.zero_grad();
+  losses.total.backward();
+  const double grad_norm = clip_gradient(net, o.max_grad_norm);
+  optimizer.step();
+  const double loss = losses.total.item<double>();
+  if (!std::isfinite(loss))
+    throw std::runtime_error("training diverged: loss " + std::to_string(loss) + " at step " +
+                             std::to_string(step + 1));
+  const double step_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json entry = {{"step", step + 1},
+                          {"loss", loss},
+                          {"lr", learning_rate_at(o, step)},
+                          {"step_s", step_s},
+                          {"grad_norm", grad_norm}};
+  entry[o.stage == TrainingStage::kIdentity ? "scan_mse" : "l1"] = losses.l1;
+  entry[o.stage == TrainingStage::kIdentity ? "map_mse" : "l2"] = losses.l2;
+  if (o.stage == TrainingStage::kL3) entry["l3"] = losses.l3;
+  return entry;
+}
+
+}  // namespace
+
+TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const TrainingData& data,
+                     const TrainingRun& run) {
+  check_inputs(config, o, data);
+  torch::set_num_threads(o.threads);
+  torch::manual_seed(o.seed);
+  fs::create_directories(run.out_dir);
+  if (has_checkpoint(run.out_dir) && !run.resume)
+    base::throw_input_error((run.out_dir / "checkpoint.json").string(), 0,
+                            "a killed run's checkpoint: pass --resume to continue it, or use "
+                            "another folder");
+  const bool resuming = run.resume && has_checkpoint(run.out_dir);
+  const bool fresh_patch_net = run.init_weights.empty() || run.init_is_embedding_only;
+  nn::RallNet net = initial_network(config, o, run, resuming, fresh_patch_net);
+  torch::optim::Adam optimizer = make_optimizer(net, o);
+  CheckpointState state = start_or_resume(config, o, data, run, resuming, net, optimizer);
+  const std::vector<OffsetBatch> validation = validation_batches(config, o, data);
+
+  std::ofstream log(run.out_dir / "log.jsonl", std::ios::app);
   const int64_t first_step = state.step;
   Progress progress("train " + training_stage_name(o.stage) + ": step", progress_mode(run.quiet),
                     first_step);
@@ -153,24 +250,9 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
     return o.stage == TrainingStage::kIdentity ? validate_identity(net, validation)
                                                : validate_offsets(net, validation);
   };
-  // Only a new similarity network is calibrated: recalibrating a loaded one (stage l3 from
-  // stage l12's model) would replace the statistics its weights were trained with.
   if (first_step == 0 && config.patch_norm == "frozen" && o.stage != TrainingStage::kIdentity &&
-      fresh_patch_net) {
-    std::vector<OffsetBatch> calibration;
-    for (int b = 0; b < 4; ++b) {
-      std::vector<OffsetSample> samples;
-      for (int i = 0; i < 4; ++i)
-        samples.push_back(
-            training_sample(o.seed, (int64_t{1} << 40) + b, i, data.train_frames, config));
-      calibration.push_back(make_offset_batch(samples, data));
-    }
-    calibrate_batch_norm(net, calibration);
-    if (mismatch_init) {
-      net->patch_net->zero_threshold_batch_norm();
-      calibrate_mismatch_temperature(net, calibration);
-    }
-  }
+      fresh_patch_net)
+    calibrate_new_similarity_net(net, config, o, data);
   // best.safetensors is the best model validated, the starting one included (a warm start can
   // be better than every step after it).
   auto keep_if_best = [&](const Validation& v) {
@@ -188,45 +270,15 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
     log << entry.dump() << "\n";
     log.flush();
   }
-  std::future<OffsetBatch> next_l12;
-  std::future<RunBatch> next_l3;
-  if (o.stage != TrainingStage::kL3)
-    next_l12 = std::async(std::launch::async, prepare_l12, state.step);
-  else
-    next_l3 = std::async(std::launch::async, prepare_l3, state.step);
+
+  TrainingResult result;
+  BatchPrefetch prefetch(config, o, data);
+  prefetch.start(state.step);
   double smoothed = std::nan("");
   for (int64_t step = state.step; step < o.steps; ++step) {
-    const auto t0 = std::chrono::steady_clock::now();
-    set_learning_rate(optimizer, learning_rate_at(o, step), o);
-    StepLosses losses;
-    if (o.stage != TrainingStage::kL3) {
-      const OffsetBatch batch = next_l12.get();
-      if (step + 1 < o.steps) next_l12 = std::async(std::launch::async, prepare_l12, step + 1);
-      losses = o.stage == TrainingStage::kL12 ? l12_step(net, batch) : identity_step(net, batch);
-    } else {
-      const RunBatch runs = next_l3.get();
-      if (step + 1 < o.steps) next_l3 = std::async(std::launch::async, prepare_l3, step + 1);
-      losses = l3_step(net, runs, data, o);
-    }
-    optimizer.zero_grad();
-    losses.total.backward();
-    const double grad_norm = clip_gradient(net, o.max_grad_norm);
-    optimizer.step();
-    const double loss = losses.total.item<double>();
-    if (!std::isfinite(loss))
-      throw std::runtime_error("training diverged: loss " + std::to_string(loss) + " at step " +
-                               std::to_string(step + 1));
+    nlohmann::json entry = optimisation_step(net, optimizer, prefetch, step, o, data);
+    const double loss = entry.at("loss").get<double>();
     smoothed = std::isnan(smoothed) ? loss : 0.98 * smoothed + 0.02 * loss;
-    const double step_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    nlohmann::json entry = {{"step", step + 1},
-                            {"loss", loss},
-                            {"lr", learning_rate_at(o, step)},
-                            {"step_s", step_s},
-                            {"grad_norm", grad_norm}};
-    entry[o.stage == TrainingStage::kIdentity ? "scan_mse" : "l1"] = losses.l1;
-    entry[o.stage == TrainingStage::kIdentity ? "map_mse" : "l2"] = losses.l2;
-    if (o.stage == TrainingStage::kL3) entry["l3"] = losses.l3;
     state.step = step + 1;
     bool stop = false;
     if (state.step % o.validate_every == 0 || state.step == o.steps) {
@@ -251,8 +303,6 @@ TrainingResult train(const ModelConfig& config, const TrainingOptions& o, const 
     }
   }
   progress.finish();
-  if (next_l12.valid()) next_l12.wait();
-  if (next_l3.valid()) next_l3.wait();
   nn::save_model(run.out_dir / "model.safetensors", net);
   result.steps_done = state.step;
   result.best_validation_error = state.best_validation_error;

@@ -1,6 +1,6 @@
-#include <set>
 #include <stdexcept>
 
+#include "rall/base/json_reader.hpp"
 #include "rall/core/training/trainer.hpp"
 
 namespace rall::core::training {
@@ -10,6 +10,16 @@ TrainingStage training_stage_from_name(const std::string& name) {
   if (name == "l12") return TrainingStage::kL12;
   if (name == "l3") return TrainingStage::kL3;
   throw std::invalid_argument("training stage must be identity, l12 or l3, got '" + name + "'");
+}
+
+PatchInit patch_init_from_name(const std::string& name) {
+  if (name == "mismatch") return PatchInit::kMismatch;
+  if (name == "random") return PatchInit::kRandom;
+  throw std::invalid_argument("patch_init must be mismatch or random, got '" + name + "'");
+}
+
+const char* patch_init_name(PatchInit init) {
+  return init == PatchInit::kRandom ? "random" : "mismatch";
 }
 
 std::string training_stage_name(TrainingStage stage) {
@@ -39,9 +49,9 @@ nlohmann::json to_json(const TrainingOptions& o) {
           {"early_stop_window", o.early_stop_window},
           {"l12_weight_in_l3", o.l12_weight_in_l3},
           {"l3_covariance_gradient", o.l3_covariance_gradient},
-          {"l3_form", o.l3_form},
+          {"l3_form", l3_form_name(o.l3_form)},
           {"max_grad_norm", o.max_grad_norm},
-          {"patch_init", o.patch_init},
+          {"patch_init", patch_init_name(o.patch_init)},
           {"radar_lr_scale", o.radar_lr_scale},
           {"augmentation", o.augmentation},
           {"seed", o.seed},
@@ -49,48 +59,38 @@ nlohmann::json to_json(const TrainingOptions& o) {
 }
 
 TrainingOptions training_options_from_json(const nlohmann::json& j, const std::string& source) {
-  if (!j.is_object()) throw std::invalid_argument(source + ": training options must be an object");
+  base::JsonObjectReader r(j, source);
   TrainingOptions o;
-  const nlohmann::json defaults = to_json(o);
-  for (const auto& [key, value] : j.items())
-    if (!defaults.contains(key))
-      throw std::invalid_argument(source + ": unknown key '" + key + "'");
-  auto read = [&](const char* key, auto& field) {
-    if (!j.contains(key)) return;
-    try {
-      field = j.at(key).get<std::decay_t<decltype(field)>>();
-    } catch (const nlohmann::json::exception&) {
-      throw std::invalid_argument(source + ": key '" + key + "' has the wrong type (" +
-                                  j.at(key).dump() + ")");
-    }
-  };
   std::string stage = training_stage_name(o.stage);
-  read("stage", stage);
+  r.read("stage", stage);
   try {
     o.stage = training_stage_from_name(stage);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(source + ": " + e.what());
+    r.fail("stage", e.what());
   }
-  read("steps", o.steps);
-  read("batch", o.batch);
-  read("learning_rate", o.learning_rate);
-  read("patch_lr_scale", o.patch_lr_scale);
-  read("lr_decay", o.lr_decay);
-  read("lr_decay_every", o.lr_decay_every);
-  read("checkpoint_every", o.checkpoint_every);
-  read("validate_every", o.validate_every);
-  read("validation_samples", o.validation_samples);
-  read("early_stop_change", o.early_stop_change);
-  read("early_stop_window", o.early_stop_window);
-  read("l12_weight_in_l3", o.l12_weight_in_l3);
-  read("l3_covariance_gradient", o.l3_covariance_gradient);
-  read("l3_form", o.l3_form);
-  read("max_grad_norm", o.max_grad_norm);
-  read("patch_init", o.patch_init);
-  read("radar_lr_scale", o.radar_lr_scale);
-  read("augmentation", o.augmentation);
-  read("seed", o.seed);
-  read("threads", o.threads);
+  r.read("steps", o.steps);
+  r.read("batch", o.batch);
+  r.read("learning_rate", o.learning_rate);
+  r.read("patch_lr_scale", o.patch_lr_scale);
+  r.read("lr_decay", o.lr_decay);
+  r.read("lr_decay_every", o.lr_decay_every);
+  r.read("checkpoint_every", o.checkpoint_every);
+  r.read("validate_every", o.validate_every);
+  r.read("validation_samples", o.validation_samples);
+  r.read("early_stop_change", o.early_stop_change);
+  r.read("early_stop_window", o.early_stop_window);
+  r.read("l12_weight_in_l3", o.l12_weight_in_l3);
+  r.read("l3_covariance_gradient", o.l3_covariance_gradient);
+  std::string name;
+  if (r.read_choice("l3_form", name, {"det", "nll"})) o.l3_form = l3_form_from_name(name);
+  r.read("max_grad_norm", o.max_grad_norm);
+  if (r.read_choice("patch_init", name, {"mismatch", "random"}))
+    o.patch_init = patch_init_from_name(name);
+  r.read("radar_lr_scale", o.radar_lr_scale);
+  r.read("augmentation", o.augmentation);
+  r.read("seed", o.seed);
+  r.read("threads", o.threads);
+  r.reject_unknown();
   return o;
 }
 

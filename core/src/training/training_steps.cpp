@@ -146,9 +146,8 @@ StepLosses l3_step(nn::RallNet& net, const RunBatch& runs, const TrainingData& d
     covariances.push_back(state.covariance);
     truths.push_back(gt_rows);
   }
-  const torch::Tensor l3 =
-      l3_loss(torch::stack(estimates), torch::stack(covariances), torch::stack(truths),
-              c.l3_det_weight, l3_form_from_name(o.l3_form));
+  const torch::Tensor l3 = l3_loss(torch::stack(estimates), torch::stack(covariances),
+                                   torch::stack(truths), c.l3_det_weight, o.l3_form);
   out.l3 = l3.item<double>();
   out.total = l3 + o.l12_weight_in_l3 * l12_sum / c.l3_run_frames;
   return out;

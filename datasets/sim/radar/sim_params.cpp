@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rall/base/json_reader.hpp"
+
 namespace rall::sim {
 
 namespace {
@@ -124,33 +126,27 @@ nlohmann::json to_json(const RadarSimParams& p) {
   return j;
 }
 
-RadarSimParams sim_params_from_json(const nlohmann::json& json) {
-  if (!json.is_object()) throw std::invalid_argument("sim_params: expected a JSON object");
+RadarSimParams sim_params_from_json(const nlohmann::json& json, const std::string& source) {
+  base::JsonObjectReader r(json, source);
   RadarSimParams p;
-  for (const auto& [key, value] : json.items()) {
-    if (key == "subrays_per_azimuth" || key == "saturation_level") {
-      if (!value.is_number_integer()) fail(key, "must be an integer");
-      (key == "subrays_per_azimuth" ? p.subrays_per_azimuth : p.saturation_level) =
-          value.get<int>();
-      continue;
-    }
-    if (key == "speckle_kernel") {
-      if (value == "vectorised" || value == "reference")
-        p.speckle_kernel =
-            value == "reference" ? SpeckleKernel::kReference : SpeckleKernel::kVectorised;
-      else
-        fail(key, "must be \"vectorised\" or \"reference\"");
-      continue;
-    }
-    const Field* field = nullptr;
-    for (const Field& f : fields())
-      if (key == f.key) field = &f;
-    if (!field) fail(key, "unknown key");
-    if (!value.is_number()) fail(key, "must be a number");
-    p.*field->member = value.get<double>();
+  for (const Field& f : fields()) r.read(f.key, p.*f.member);
+  r.read("subrays_per_azimuth", p.subrays_per_azimuth);
+  r.read("saturation_level", p.saturation_level);
+  std::string kernel;
+  if (r.read_choice("speckle_kernel", kernel, {"vectorised", "reference"}))
+    p.speckle_kernel =
+        kernel == "reference" ? SpeckleKernel::kReference : SpeckleKernel::kVectorised;
+  r.reject_unknown();
+  try {
+    validate(p);
+  } catch (const std::invalid_argument& e) {
+    r.fail("", e.what());
   }
-  validate(p);
   return p;
+}
+
+RadarSimParams load_sim_params(const std::filesystem::path& path) {
+  return sim_params_from_json(base::read_json_file(path), path.string());
 }
 
 RadarSimParams without_world_changes(RadarSimParams p) {

@@ -1,11 +1,11 @@
 // WorldParams: validation and JSON in / out (units in the keys, unknown keys refused).
 #include <cmath>
-#include <fstream>
 #include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "rall/base/json_reader.hpp"
 #include "rall/sim/world_generator.hpp"
 
 namespace rall::sim {
@@ -15,11 +15,13 @@ namespace {
 // Every key once, with the field it binds; to_json and the reader both walk this list.
 template <typename Params>
 auto fields(Params& p) {
-  using Field = std::pair<const char*, std::function<void(nlohmann::json*, const nlohmann::json*)>>;
+  using Field =
+      std::pair<const char*,
+                std::function<void(nlohmann::json*, base::JsonObjectReader*, const char*)>>;
   auto bind = [](auto& field) {
-    return [&field](nlohmann::json* out, const nlohmann::json* in) {
+    return [&field](nlohmann::json* out, base::JsonObjectReader* in, const char* key) {
       if (out) *out = field;
-      if (in) field = in->get<std::remove_reference_t<decltype(field)>>();
+      if (in) in->read(key, field);
     };
   };
   return std::vector<Field>{
@@ -151,48 +153,25 @@ void validate(const WorldParams& p) {
 nlohmann::json to_json(const WorldParams& params) {
   WorldParams copy = params;
   nlohmann::json j = nlohmann::json::object();
-  for (auto& [key, io] : fields(copy)) io(&j[key], nullptr);
+  for (auto& [key, io] : fields(copy)) io(&j[key], nullptr, key);
   return j;
 }
 
 WorldParams world_params_from_json(const nlohmann::json& j, const std::string& source) {
-  if (!j.is_object()) throw std::invalid_argument(source + ": world params must be a JSON object");
+  base::JsonObjectReader r(j, source);
   WorldParams p;
-  auto table = fields(p);
-  for (const auto& [key, value] : j.items()) {
-    bool known = false;
-    for (auto& [name, io] : table) {
-      if (key != name) continue;
-      known = true;
-      const bool integral = key == "seed" || key == "frames" || key == "laps";
-      if (!value.is_number() || (integral && !value.is_number_integer()) ||
-          (key == "seed" && value.is_number_integer() && !value.is_number_unsigned() &&
-           value.get<long long>() < 0))
-        throw std::invalid_argument(source + ": key '" + key + "' must be " +
-                                    (integral ? "a whole number" : "a number") + ", got " +
-                                    value.dump());
-      io(nullptr, &value);
-    }
-    if (!known) throw std::invalid_argument(source + ": unknown key '" + key + "'");
-  }
+  for (auto& [key, io] : fields(p)) io(nullptr, &r, key);
+  r.reject_unknown();
   try {
     validate(p);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(source + ": " + e.what());
+    r.fail("", e.what());
   }
   return p;
 }
 
 WorldParams load_world_params(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot read world params " + path.string());
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument(path.string() + ": not valid JSON: " + e.what());
-  }
-  return world_params_from_json(j, path.string());
+  return world_params_from_json(base::read_json_file(path), path.string());
 }
 
 }  // namespace rall::sim

@@ -86,10 +86,7 @@ class PlanBuilder {
       const fs::path from = source_dir / file, to = plan_.options.runs / "models" / name / file;
       if (!fs::exists(from)) continue;
       if (fs::exists(to) && sha256_file(to) == sha256_file(from)) continue;
-      fs::create_directories(to.parent_path());
-      const fs::path temporary = to.string() + ".tmp";
-      fs::copy_file(from, temporary, fs::copy_options::overwrite_existing);
-      fs::rename(temporary, to);
+      base::copy_file_atomically(from, to);
     }
     plan_.models[name] = {{"path", relative}, {"sha256", hash}, {"source", source.string()}};
     return relative;

@@ -60,7 +60,7 @@ WorldToPixel world_to_pixel_transform(const MapInfo& info);
 int cell_index(double v);
 
 // Reads {"image": "x.png", "res_m": 0.25, "convention_abcd": [a, b, c, d]}; the image
-// path is taken relative to the json's folder. Throws std::runtime_error naming the file
+// path is taken relative to the json's folder. Throws base::InputError naming the file
 // and the offending key on any problem (unknown or missing key, wrong type, res_m <= 0,
 // a or d not a whole number of pixels).
 MapInfo read_map_json(const std::filesystem::path& path);

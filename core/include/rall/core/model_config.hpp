@@ -77,7 +77,8 @@ std::vector<std::string> preset_names();
 void validate(const ModelConfig& config);
 
 nlohmann::json to_json(const ModelConfig& config);
-// A "preset" key (default "paper") is applied first, the other keys override it.
+// A "preset" key (default "paper") is applied first, the other keys override it. Throws
+// base::InputError naming `source` and the key (unknown, wrong type or invalid value).
 ModelConfig config_from_json(const nlohmann::json& j, const std::string& source = "config");
 // A preset name, or the path of a JSON file.
 ModelConfig load_config(const std::string& preset_or_path);

@@ -11,6 +11,8 @@
 //   L3 = (1/k) Σ_t (x̂_t − x_t)ᵀ Σ̂_t⁻¹ (x̂_t − x_t) + β det(Σ̂_t), angle errors wrapped.
 #include <torch/torch.h>
 
+#include "rall/core/filter/l3_form.hpp"
+
 namespace rall::core {
 
 struct KalmanState {
@@ -39,10 +41,8 @@ KalmanState kf_update(const KalmanState& predicted, const torch::Tensor& offset,
 //                without the constant): e^T Σ^-1 e + log det(Σ); det_weight is not used.
 // In SI units det(Σ) of a localised filter is ~1e-6, so the det form barely resists a growing
 // Σ; the nll form is minimised where Σ matches the errors (NEES = 3).
-enum class L3Form { det, nll };
 torch::Tensor l3_loss(const torch::Tensor& estimates, const torch::Tensor& covariances,
-                      const torch::Tensor& truth, double det_weight, L3Form form = L3Form::det);
-L3Form l3_form_from_name(const std::string& name);  // "det" | "nll"; throws on anything else
+                      const torch::Tensor& truth, double det_weight, L3Form form = L3Form::kDet);
 
 // diag(sx², sy², sθ²) as a (3, 3) tensor of the given dtype.
 torch::Tensor diagonal_covariance(double sigma_xy_m, double sigma_theta_rad,

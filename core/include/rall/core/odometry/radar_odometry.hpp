@@ -48,7 +48,7 @@ void validate(const RadarOdometryParams& params);
 
 // Keys carry their units; angles are _deg in JSON. Unknown keys are rejected by name.
 nlohmann::json to_json(const RadarOdometryParams& params);
-// Missing keys keep the defaults. Throws std::invalid_argument naming `source` and the key.
+// Missing keys keep the defaults. Throws base::InputError naming `source` and the key.
 RadarOdometryParams radar_odometry_params_from_json(const nlohmann::json& j,
                                                     const std::string& source = "odometry");
 

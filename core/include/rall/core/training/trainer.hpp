@@ -26,6 +26,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "rall/core/filter/l3_form.hpp"
 #include "rall/core/model_config.hpp"
 #include "rall/core/pose2.hpp"
 
@@ -36,6 +37,15 @@ enum class TrainingStage { kIdentity, kL12, kL3 };
 // Throws std::invalid_argument naming the expected names.
 TrainingStage training_stage_from_name(const std::string& name);
 std::string training_stage_name(TrainingStage stage);
+
+// How a patch network that does not come from the init weights starts.
+enum class PatchInit {
+  kMismatch,  // "mismatch": PatchNetImpl::init_as_mismatch_detector (needs patch_norm frozen)
+  kRandom,    // "random": LibTorch's default initialisation
+};
+// Throws std::invalid_argument naming the expected names.
+PatchInit patch_init_from_name(const std::string& name);
+const char* patch_init_name(PatchInit init);
 
 struct TrainingOptions {
   TrainingStage stage = TrainingStage::kL12;
@@ -56,14 +66,11 @@ struct TrainingOptions {
   // Stage l3: whether L3's gradient reaches the network through the update's covariance Σ_o
   // (the marginals' variances) as well as through its mean. The release stops it there.
   bool l3_covariance_gradient = true;
-  // Stage l3: "det" (the paper's L3, with config.l3_det_weight) | "nll" (Mahalanobis + log det;
-  // see l3_loss).
-  std::string l3_form = "det";
+  // Stage l3: the paper's L3 (with config.l3_det_weight) or Mahalanobis + log det (l3_loss).
+  L3Form l3_form = L3Form::kDet;
   // The gradient's global L2 norm is clipped to this before each step (0: no clipping).
   double max_grad_norm = 0.0;
-  // How a patch network that does not come from the init weights starts: "random" (LibTorch's
-  // default) or "mismatch" (PatchNetImpl::init_as_mismatch_detector; needs patch_norm frozen).
-  std::string patch_init = "mismatch";
+  PatchInit patch_init = PatchInit::kMismatch;
   // The radar branch's (F_m, F_r and its head) learning rate relative to the embeddings'
   // (0 freezes it): adapting to new inputs in the lidar and similarity networks only.
   double radar_lr_scale = 1.0;

@@ -2,6 +2,7 @@
 // Every knob of the radar simulator, with units in the names. JSON in and out; an unknown key
 // is an error naming it. The defaults were tuned against the real samples after the thresholds
 // were fixed (datasets/README.md, "Simulated versus real radar").
+#include <filesystem>
 #include <string>
 
 #include <nlohmann/json_fwd.hpp>
@@ -81,8 +82,10 @@ struct RadarSimParams {
 
 nlohmann::json to_json(const RadarSimParams& params);
 // Keys absent from `json` keep their defaults; an unknown key, a wrong type or an
-// out-of-range value throws std::invalid_argument naming the key.
-RadarSimParams sim_params_from_json(const nlohmann::json& json);
+// out-of-range value throws base::InputError naming `source` and the key.
+RadarSimParams sim_params_from_json(const nlohmann::json& json,
+                                    const std::string& source = "sim_params");
+RadarSimParams load_sim_params(const std::filesystem::path& path);
 // The params with all world and traffic effects off (the map is the world): a diagnostic.
 RadarSimParams without_world_changes(RadarSimParams params);
 
