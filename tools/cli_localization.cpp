@@ -7,6 +7,13 @@
 
 namespace rall::tools {
 
+namespace {
+
+const std::vector<std::pair<std::string, core::MeasurementKind>> kMeasurements = {
+    {"net", core::MeasurementKind::kNetwork}, {"mad", core::MeasurementKind::kMad}};
+
+}  // namespace
+
 std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
   std::vector<RegisteredCommand> out;
 
@@ -45,15 +52,10 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
       ->capture_default_str();
   train->add_flag("--l3-detach-covariance", ta->l3_detach_covariance,
                   "Stage l3: no gradient through the update's covariance Σ_o (as the release)");
-  train
-      ->add_option("--l3-form", ta->l3_form,
-                   "Stage l3 loss: det (the paper's, beta det Sigma) | nll (Mahalanobis + log det "
-                   "Sigma)")
-      ->transform(
-          CLI::CheckedTransformer(std::map<std::string, core::L3Form>{{"det", core::L3Form::kDet},
-                                                                      {"nll", core::L3Form::kNll}})
-              .description("det|nll"))
-      ->default_str("det");
+  add_choice<core::L3Form>(train, "--l3-form", ta->l3_form,
+                           {{"det", core::L3Form::kDet}, {"nll", core::L3Form::kNll}},
+                           "Stage l3 loss: det (the paper's, beta det Sigma) | nll (Mahalanobis + "
+                           "log det Sigma)");
   train
       ->add_option("--radar-lr-scale", ta->radar_lr_scale,
                    "The radar branch's (F_m, F_r) learning rate relative to --lr; 0 freezes it")
@@ -72,15 +74,12 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
       ->add_option("--validation-samples", ta->validation_samples,
                    "Size of the fixed validation set")
       ->capture_default_str();
-  train
-      ->add_option("--patch-init", ta->patch_init,
-                   "Start of a patch network not in --init: mismatch (each candidate scored by "
-                   "its own difference channel) | random")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, core::training::PatchInit>{
-                                              {"mismatch", core::training::PatchInit::kMismatch},
-                                              {"random", core::training::PatchInit::kRandom}})
-                      .description("mismatch|random"))
-      ->default_str("mismatch");
+  add_choice<core::training::PatchInit>(
+      train, "--patch-init", ta->patch_init,
+      {{"mismatch", core::training::PatchInit::kMismatch},
+       {"random", core::training::PatchInit::kRandom}},
+      "Start of a patch network not in --init: mismatch (each candidate scored by its own "
+      "difference channel) | random");
   train->add_flag("--resume", ta->resume, "Continue from OUT's checkpoint");
   train->add_flag("--quiet", ta->quiet, kQuietHelp);
   out.push_back({train, [ta] { return run_train(*ta); }});
@@ -94,15 +93,17 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
       ->check(CLI::ExistingFile);
   track->add_option("--preset", tr->preset,
                     "Config (default: the model file's; quick for --measurement mad)");
-  track->add_option("--filter", tr->filter, "kf | mcl | ro (odometry alone)")
-      ->check(CLI::IsMember({"kf", "mcl", "ro"}))
-      ->capture_default_str();
-  track->add_option("--measurement", tr->measurement, "net (the model) | mad (baseline)")
-      ->check(CLI::IsMember({"net", "mad"}))
-      ->capture_default_str();
-  track->add_option("--odometry", tr->odometry, "icp (ours, on the frames) | file (sequence's)")
-      ->check(CLI::IsMember({"icp", "file"}))
-      ->capture_default_str();
+  add_choice<core::TrackingFilter>(track, "--filter", tr->filter,
+                                   {{"kf", core::TrackingFilter::kKalman},
+                                    {"mcl", core::TrackingFilter::kParticle},
+                                    {"ro", core::TrackingFilter::kOdometryOnly}},
+                                   "kf | mcl | ro (odometry alone)");
+  add_choice(track, "--measurement", tr->measurement, kMeasurements,
+             "net (the model) | mad (baseline)");
+  add_choice<core::OdometrySource>(
+      track, "--odometry", tr->odometry,
+      {{"icp", core::OdometrySource::kIcp}, {"file", core::OdometrySource::kRecorded}},
+      "icp (ours, on the frames) | file (sequence's)");
   track->add_option("--frames", tr->frames, "A:B, half-open (default: all)");
   track->add_option("--out", tr->out, "Output folder")->required();
   track->add_option("--label", tr->label,
@@ -110,12 +111,12 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
                     "from training.json beside them)");
   track->add_option("--threads", tr->threads, "Torch threads")->capture_default_str();
   add_precision_option(track, tr->precision);
-  track
-      ->add_option("--pipeline", tr->pipeline,
-                   "sequential | overlap: the next frame's read, odometry and scan image on a "
-                   "second thread while this one is measured (the same record either way)")
-      ->check(CLI::IsMember({"overlap", "sequential"}))
-      ->capture_default_str();
+  add_choice<core::FramePipelining>(
+      track, "--pipeline", tr->pipeline,
+      {{"sequential", core::FramePipelining::kSequential},
+       {"overlap", core::FramePipelining::kOverlapped}},
+      "sequential | overlap: the next frame's read, odometry and scan image on a second thread "
+      "while this one is measured (the same record either way)");
   track->add_option("--particles", tr->particles, "MCL particles")->capture_default_str();
   track->add_option("--seed", tr->seed, "MCL seed")->capture_default_str();
   track->add_option("--odom-sigma-m", tr->odom_sigma_m, "Sigma_m per step, x and y [m]")
@@ -150,9 +151,7 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
       ->check(CLI::ExistingDirectory);
   search->add_option("--weights", sa->weights, "Model file")->check(CLI::ExistingFile);
   search->add_option("--preset", sa->preset, "Config (default: the model file's)");
-  search->add_option("--measurement", sa->measurement, "net | mad")
-      ->check(CLI::IsMember({"net", "mad"}))
-      ->capture_default_str();
+  add_choice(search, "--measurement", sa->measurement, kMeasurements, "net | mad");
   search->add_option("--samples", sa->samples, "Sampled frames")->capture_default_str();
   search->add_option("--frames", sa->frames, "A:B to sample from (default: all)");
   search->add_option("--range-m", sa->range_m, "Offsets within ±range [m]")->capture_default_str();

@@ -2,7 +2,9 @@
 // Subcommand groups register themselves with the CLI11 app; main runs the one that was given.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace rall::tools {
@@ -19,6 +21,24 @@ inline void add_precision_option(CLI::App* command, std::string& precision) {
                    "CPU has it natively; see results/bench/README.md)")
       ->check(CLI::IsMember({"fp32", "bf16", "auto"}))
       ->capture_default_str();
+}
+
+// An option bound straight to an enum: the names are the CLI's, any other value is a
+// validation error (exit 2), and --help shows the names and the default's.
+template <typename E>
+CLI::Option* add_choice(CLI::App* command, const std::string& name, E& target,
+                        const std::vector<std::pair<std::string, E>>& choices,
+                        const std::string& help) {
+  std::map<std::string, E> by_name;
+  std::string names, default_name;
+  for (const auto& [text, value] : choices) {
+    by_name.emplace(text, value);
+    names += (names.empty() ? "" : "|") + text;
+    if (value == target) default_name = text;
+  }
+  return command->add_option(name, target, help)
+      ->transform(CLI::CheckedTransformer(by_name).description(names))
+      ->default_str(default_name);
 }
 
 struct RegisteredCommand {

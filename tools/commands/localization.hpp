@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rall/core/tracking/track_sequence.hpp"
 #include "rall/core/training/trainer.hpp"
 
 namespace rall::tools {
@@ -31,12 +32,14 @@ struct TrainArgs {
 int run_train(const TrainArgs& args);
 
 struct TrackArgs {
-  std::string sequence, weights, preset, filter = "kf", measurement = "net", frames, out;
-  std::string odometry = "icp";  // icp (our radar odometry on the frames) | file (the sequence's)
-  std::string label;             // training label for the report: l12 | l12_l3 | "" (from weights)
+  std::string sequence, weights, preset, frames, out;
+  core::TrackingFilter filter = core::TrackingFilter::kKalman;
+  core::MeasurementKind measurement = core::MeasurementKind::kNetwork;
+  core::OdometrySource odometry = core::OdometrySource::kIcp;
+  std::string label;  // training label for the report: l12 | l12_l3 | "" (from weights)
   int threads = 2, particles = 500;
-  std::string precision = "auto";       // of the network measurement: fp32 | bf16 | auto
-  std::string pipeline = "sequential";  // sequential | overlap (core::FramePipelining)
+  std::string precision = "auto";  // of the network measurement: fp32 | bf16 | auto
+  core::FramePipelining pipeline = core::FramePipelining::kSequential;
   unsigned long long seed = 1;
   double odom_sigma_m = 0.2, odom_sigma_deg = 1.0;  // Σ_m per step for tracking
   double diverge_frames = 20;  // consecutive frames beyond the offset range that mean divergence
@@ -53,7 +56,8 @@ int run_track(const TrackArgs& args);
 nlohmann::json track_and_report(const TrackArgs& args);
 
 struct SearchArgs {
-  std::string sequence, weights, preset, measurement = "net", frames, out;
+  std::string sequence, weights, preset, frames, out;
+  core::MeasurementKind measurement = core::MeasurementKind::kNetwork;
   int samples = 50, threads = 2;
   std::string precision = "auto";
   double range_m = 18.0, range_deg = 18.0;

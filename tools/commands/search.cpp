@@ -30,13 +30,14 @@ double uniform(std::mt19937_64& engine, double lo, double hi) {
 int run_search(const SearchArgs& args) {
   const core::Precision precision = core::precision_from_name(args.precision);
   const core::ModelConfig config =
-      args.measurement == "mad" ? core::load_config(args.preset.empty() ? "quick" : args.preset)
-      : args.preset.empty()     ? core::model_file_config(args.weights)
-                                : core::load_config(args.preset);
-  if (args.measurement == "net" && args.weights.empty())
+      args.measurement == core::MeasurementKind::kMad
+          ? core::load_config(args.preset.empty() ? "quick" : args.preset)
+      : args.preset.empty() ? core::model_file_config(args.weights)
+                            : core::load_config(args.preset);
+  if (args.measurement == core::MeasurementKind::kNetwork && args.weights.empty())
     throw std::invalid_argument("--measurement net needs --weights");
   const auto model =
-      args.measurement == "net"
+      args.measurement == core::MeasurementKind::kNetwork
           ? core::make_network_measurement(args.weights, config, args.threads, {precision})
           : core::make_mad_measurement(config, args.threads);
   SequenceInputs inputs(args.sequence, config);
@@ -73,9 +74,10 @@ int run_search(const SearchArgs& args) {
   nlohmann::json report = {
       {"sequence", inputs.sequence().description().name},
       {"radar_source", inputs.sequence().description().radar_source},
-      {"measurement", args.measurement},
+      {"measurement", core::measurement_kind_name(args.measurement)},
       {"weights", args.weights},
-      {"precision", args.measurement == "net" ? core::precision_name(precision) : ""},
+      {"precision",
+       args.measurement == core::MeasurementKind::kNetwork ? core::precision_name(precision) : ""},
       {"config", core::to_json(config)},
       {"search_range_m", args.range_m},
       {"search_range_deg", args.range_deg},

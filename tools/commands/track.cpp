@@ -25,7 +25,8 @@ namespace fs = std::filesystem;
 namespace {
 
 core::ModelConfig tracking_config(const TrackArgs& args) {
-  if (args.measurement == "net" && args.filter != "ro") {
+  if (args.measurement == core::MeasurementKind::kNetwork &&
+      args.filter != core::TrackingFilter::kOdometryOnly) {
     if (args.weights.empty()) throw std::invalid_argument("--measurement net needs --weights");
     return args.preset.empty() ? core::model_file_config(args.weights)
                                : core::load_config(args.preset);
@@ -34,7 +35,7 @@ core::ModelConfig tracking_config(const TrackArgs& args) {
 }
 
 std::string training_label(const TrackArgs& args) {
-  if (!args.label.empty() || args.measurement != "net") return args.label;
+  if (!args.label.empty() || args.measurement != core::MeasurementKind::kNetwork) return args.label;
   const fs::path training = fs::path(args.weights).parent_path() / "training.json";
   if (!fs::exists(training)) return "";
   std::ifstream in(training);
@@ -66,6 +67,10 @@ class SequenceTrackingSource : public core::TrackingSource {
   SequenceInputs& inputs_;
 };
 
+const char* odometry_name(core::OdometrySource source) {
+  return source == core::OdometrySource::kRecorded ? "file" : "icp";
+}
+
 // Everything the record depends on: a checkpoint made under another fingerprint is refused.
 // Not in it: --pipeline (the same record either way), --label and --diverge-frames (the report
 // only), --quiet, --checkpoint-every and --resume.
@@ -75,9 +80,9 @@ nlohmann::json run_fingerprint(const TrackArgs& args, const SequenceInputs& inpu
           {"map_json_sha256", sha256_file(inputs.sequence().map_json())},
           {"weights_sha256", args.weights.empty() ? "" : sha256_file(args.weights)},
           {"preset", args.preset},
-          {"filter", args.filter},
-          {"measurement", args.measurement},
-          {"odometry", args.odometry},
+          {"filter", core::tracking_filter_name(args.filter)},
+          {"measurement", core::measurement_kind_name(args.measurement)},
+          {"odometry", odometry_name(args.odometry)},
           {"frames", {first, end}},
           {"threads", args.threads},
           {"precision", args.precision},
@@ -93,12 +98,10 @@ nlohmann::json run_fingerprint(const TrackArgs& args, const SequenceInputs& inpu
 
 nlohmann::json track_and_report(const TrackArgs& args) {
   const core::Precision precision = core::precision_from_name(args.precision);
-  const core::TrackingFilter filter = core::tracking_filter_from_name(args.filter);
-  if (args.measurement != "net" && args.measurement != "mad")
-    throw std::invalid_argument("--measurement must be net or mad");
-  const core::OdometrySource odometry_source = core::odometry_source_from_name(args.odometry);
+  const core::TrackingFilter filter = args.filter;
+  const core::OdometrySource odometry_source = args.odometry;
   const bool measuring = filter != core::TrackingFilter::kOdometryOnly;
-  const bool network = measuring && args.measurement == "net";
+  const bool network = measuring && args.measurement == core::MeasurementKind::kNetwork;
   const core::ModelConfig config = tracking_config(args);
   std::unique_ptr<core::MeasurementModel> model;
   if (measuring)
@@ -115,7 +118,7 @@ nlohmann::json track_and_report(const TrackArgs& args) {
   options.first_frame = first;
   options.end_frame = end;
   options.odometry = odometry_source;
-  options.pipelining = core::frame_pipelining_from_name(args.pipeline);
+  options.pipelining = args.pipeline;
   options.tracker.filter = filter;
   options.tracker.step_covariance = step_covariance(args);
   options.tracker.particles.particles = args.particles;
@@ -129,18 +132,19 @@ nlohmann::json track_and_report(const TrackArgs& args) {
   options.on_checkpoint = resume.writer();
   options.resume = resume.checkpoint();
   core::Progress progress(
-      "track " + args.filter + "/" + (measuring ? args.measurement : "-") + ": frame",
+      "track " + core::tracking_filter_name(filter) + "/" +
+          (measuring ? core::measurement_kind_name(args.measurement) : "-") + ": frame",
       core::progress_mode(args.quiet), options.resume ? options.resume->next_frame - first : 0);
   SequenceTrackingSource source(inputs);
   const core::TrackRecord record = core::track_sequence(options, source, model.get(), &progress);
 
   TrackMethod method;
   method.config = config;
-  method.filter = args.filter;
-  method.measurement = measuring ? args.measurement : "none";
+  method.filter = core::tracking_filter_name(filter);
+  method.measurement = measuring ? core::measurement_kind_name(args.measurement) : "none";
   method.training = network ? training_label(args) : "";
-  method.label = method_label(args.filter, method.measurement, method.training);
-  method.odometry = args.odometry;
+  method.label = method_label(method.filter, method.measurement, method.training);
+  method.odometry = odometry_name(odometry_source);
   method.particles = filter == core::TrackingFilter::kParticle ? args.particles : 0;
   method.threads = args.threads;
   method.pipeline = core::frame_pipelining_name(options.pipelining);

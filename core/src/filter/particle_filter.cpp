@@ -16,8 +16,6 @@
 namespace rall::core {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 [[noreturn]] void fail(const std::string& where, const std::string& what) {
   throw std::invalid_argument(where + ": " + what);
 }

@@ -20,6 +20,15 @@
 
 namespace rall::core {
 
+// The measurement a tracker runs; the names are the CLI's and the reports'.
+enum class MeasurementKind {
+  kNetwork,  // "net": the learned model
+  kMad,      // "mad": the mean-absolute-difference baseline
+};
+inline const char* measurement_kind_name(MeasurementKind kind) {
+  return kind == MeasurementKind::kMad ? "mad" : "net";
+}
+
 struct OffsetMeasurement {
   Pose2 mean;                // the expected offset d (x̄ ⊞ d is the measured pose)
   Eigen::Vector3d variance;  // of dx [m²], dy [m²], dθ [rad²], from the marginals
