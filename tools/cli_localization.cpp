@@ -19,12 +19,13 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
 
   auto ta = std::make_shared<TrainArgs>();
   auto* train = app.add_subcommand("train", "Train the measurement model (stage l12 or l3)");
-  train
-      ->add_option("--stage", ta->stage,
-                   "identity (embedding warm start) | l12 (L1 + L2) | l3 (through the Kalman "
-                   "filter)")
-      ->check(CLI::IsMember({"identity", "l12", "l3"}))
-      ->capture_default_str();
+  core::training::TrainingOptions& o = ta->options;
+  add_choice<core::training::TrainingStage>(
+      train, "--stage", o.stage,
+      {{"identity", core::training::TrainingStage::kIdentity},
+       {"l12", core::training::TrainingStage::kL12},
+       {"l3", core::training::TrainingStage::kL3}},
+      "identity (embedding warm start) | l12 (L1 + L2) | l3 (through the Kalman filter)");
   train->add_option("--preset", ta->preset, "quick | paper | release | ... | CONFIG.json")
       ->capture_default_str();
   train->add_option("--train", ta->train, "Training sequence folder (sequence.json)")
@@ -37,45 +38,44 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
   train->add_flag("--init-full-model", ta->init_full_model,
                   "--init holds a whole model (stage l3 from stage l12), not only embeddings");
   train->add_option("--out", ta->out, "Output folder (checkpoints, log, model)")->required();
-  train->add_option("--steps", ta->steps, "Total steps")->capture_default_str();
-  train->add_option("--threads", ta->threads, "Torch threads")->capture_default_str();
-  train->add_option("--batch", ta->batch, "Samples (l12) or runs (l3) per step")
+  train->add_option("--steps", o.steps, "Total steps")->capture_default_str();
+  train->add_option("--threads", o.threads, "Torch threads")->capture_default_str();
+  train->add_option("--batch", o.batch, "Samples (l12) or runs (l3) per step")
       ->capture_default_str();
-  train->add_option("--lr", ta->lr, "Adam learning rate")->capture_default_str();
+  train->add_option("--lr", o.learning_rate, "Adam learning rate")->capture_default_str();
   train
-      ->add_option("--patch-lr-scale", ta->patch_lr_scale,
+      ->add_option("--patch-lr-scale", o.patch_lr_scale,
                    "The patch network's learning rate relative to --lr")
       ->capture_default_str();
   train
-      ->add_option("--max-grad-norm", ta->max_grad_norm,
+      ->add_option("--max-grad-norm", o.max_grad_norm,
                    "Clip the gradient's global L2 norm to this before each step (0: off)")
       ->capture_default_str();
   train->add_flag("--l3-detach-covariance", ta->l3_detach_covariance,
                   "Stage l3: no gradient through the update's covariance Σ_o (as the release)");
-  add_choice<core::L3Form>(train, "--l3-form", ta->l3_form,
+  add_choice<core::L3Form>(train, "--l3-form", o.l3_form,
                            {{"det", core::L3Form::kDet}, {"nll", core::L3Form::kNll}},
                            "Stage l3 loss: det (the paper's, beta det Sigma) | nll (Mahalanobis + "
                            "log det Sigma)");
   train
-      ->add_option("--radar-lr-scale", ta->radar_lr_scale,
+      ->add_option("--radar-lr-scale", o.radar_lr_scale,
                    "The radar branch's (F_m, F_r) learning rate relative to --lr; 0 freezes it")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   train
-      ->add_option("--augment", ta->augment,
+      ->add_option("--augment", o.augmentation,
                    "Training inputs: none | artefacts (photometric and radar artefacts) | "
                    "sim_params (simulated frames re-rendered with randomized parameters) | both")
       ->check(CLI::IsMember({"none", "artefacts", "sim_params", "both"}))
       ->capture_default_str();
-  train->add_option("--seed", ta->seed, "Seed of the samples")->capture_default_str();
-  train->add_option("--validate-every", ta->validate_every, "Steps")->capture_default_str();
-  train->add_option("--checkpoint-every", ta->checkpoint_every, "Steps")->capture_default_str();
+  train->add_option("--seed", o.seed, "Seed of the samples")->capture_default_str();
+  train->add_option("--validate-every", o.validate_every, "Steps")->capture_default_str();
+  train->add_option("--checkpoint-every", o.checkpoint_every, "Steps")->capture_default_str();
   train
-      ->add_option("--validation-samples", ta->validation_samples,
-                   "Size of the fixed validation set")
+      ->add_option("--validation-samples", o.validation_samples, "Size of the fixed validation set")
       ->capture_default_str();
   add_choice<core::training::PatchInit>(
-      train, "--patch-init", ta->patch_init,
+      train, "--patch-init", o.patch_init,
       {{"mismatch", core::training::PatchInit::kMismatch},
        {"random", core::training::PatchInit::kRandom}},
       "Start of a patch network not in --init: mismatch (each candidate scored by its own "

@@ -11,21 +11,11 @@
 namespace rall::tools {
 
 struct TrainArgs {
-  std::string stage = "l12", preset = "quick", train, train_frames = "0:7580", val_frames;
+  std::string preset = "quick", train, train_frames = "0:7580", val_frames;
   std::string init, out;
-  core::training::PatchInit patch_init = core::training::PatchInit::kMismatch;
   bool init_full_model = false;
-  long long steps = 20000;
-  int threads = 2, batch = 1;
-  double lr = 1e-4, patch_lr_scale = 0.01;
-  double max_grad_norm = 0.0;
-  double radar_lr_scale = 1.0;
-  std::string augment = "none";
-  bool l3_detach_covariance = false;
-  core::L3Form l3_form = core::L3Form::kDet;
-  unsigned long long seed = 1;
-  long long validate_every = 500, checkpoint_every = 100;
-  int validation_samples = 48;
+  core::training::TrainingOptions options;  // the CLI's options bind straight to its fields
+  bool l3_detach_covariance = false;        // sets options.l3_covariance_gradient to false
   bool resume = false;
   bool quiet = false;
 };

@@ -47,9 +47,10 @@ core::training::TrainingData data_from(SequenceInputs& inputs, const TrainArgs& 
   SequenceInputs* in = &inputs;
   data.gt = [in](int frame) { return in->gt().at(frame); };
   data.scan = [in](int frame) { return in->scan(frame); };
-  const datasets::Augmentation augmentation = datasets::augmentation_from_name(args.augment);
+  const datasets::Augmentation augmentation =
+      datasets::augmentation_from_name(args.options.augmentation);
   if (datasets::uses_sim_params(augmentation) && !inputs.sequence().is_simulated())
-    throw std::invalid_argument(args.train + ": --augment " + args.augment +
+    throw std::invalid_argument(args.train + ": --augment " + args.options.augmentation +
                                 " re-renders frames and needs a simulated sequence");
   if (augmentation != datasets::Augmentation::kNone)
     data.training_scan = [in, augmentation](int frame, uint64_t key) {
@@ -96,23 +97,8 @@ void plot_loss_curve(const fs::path& out) {
 
 int run_train(const TrainArgs& args) {
   const core::ModelConfig config = core::load_config(args.preset);
-  core::training::TrainingOptions o;
-  o.stage = core::training::training_stage_from_name(args.stage);
-  o.steps = args.steps;
-  o.batch = args.batch;
-  o.learning_rate = args.lr;
-  o.patch_lr_scale = args.patch_lr_scale;
-  o.max_grad_norm = args.max_grad_norm;
+  core::training::TrainingOptions o = args.options;
   o.l3_covariance_gradient = !args.l3_detach_covariance;
-  o.l3_form = args.l3_form;
-  o.seed = args.seed;
-  o.threads = args.threads;
-  o.validate_every = args.validate_every;
-  o.checkpoint_every = args.checkpoint_every;
-  o.validation_samples = args.validation_samples;
-  o.patch_init = args.patch_init;
-  o.radar_lr_scale = args.radar_lr_scale;
-  o.augmentation = args.augment;
   SequenceInputs inputs(args.train, config);
   const core::training::TrainingData data = data_from(inputs, args);
   if (o.stage == core::training::TrainingStage::kL3 && !data.odometry)
@@ -123,9 +109,9 @@ int run_train(const TrainArgs& args) {
   run.init_is_embedding_only = !args.init_full_model;
   run.resume = args.resume;
   run.quiet = args.quiet;
-  std::cout << "rall train: stage " << args.stage << ", preset " << config.preset << ", "
-            << data.description << " (" << data.train_frames.size() << " training, "
-            << data.validation_frames.size() << " validation frames), " << o.steps
+  std::cout << "rall train: stage " << core::training::training_stage_name(o.stage) << ", preset "
+            << config.preset << ", " << data.description << " (" << data.train_frames.size()
+            << " training, " << data.validation_frames.size() << " validation frames), " << o.steps
             << " steps, batch " << o.batch << ", " << o.threads << " threads -> " << args.out
             << "\n";
   const auto result = core::training::train(config, o, data, run);
@@ -134,7 +120,7 @@ int run_train(const TrainArgs& args) {
   std::vector<fs::path> hashed = {fs::path(args.train) / "sequence.json"};
   if (!args.init.empty()) hashed.emplace_back(args.init);
   if (fs::exists(args.preset)) hashed.emplace_back(args.preset);
-  const nlohmann::json report = {{"stage", args.stage},
+  const nlohmann::json report = {{"stage", core::training::training_stage_name(o.stage)},
                                  {"steps_done", result.steps_done},
                                  {"early_stopped", result.early_stopped},
                                  {"best_validation_error", result.best_validation_error},
