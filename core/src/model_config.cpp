@@ -166,11 +166,7 @@ ModelConfig config_from_json(const nlohmann::json& j, const std::string& source)
   r.read("scan_filter_k", c.scan_filter.k);
   r.read("scan_filter_min_intensity", c.scan_filter.min_intensity);
   r.read("scan_filter_min_range_m", c.scan_filter.min_range_m);
-  try {
-    validate(c);
-  } catch (const std::invalid_argument& e) {
-    r.fail("", e.what());
-  }
+  r.validated([&] { validate(c); });
   return c;
 }
 

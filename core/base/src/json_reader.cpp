@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <limits>
+#include <stdexcept>
 
 #include "rall/base/input_error.hpp"
 
@@ -146,6 +147,14 @@ const nlohmann::json* JsonObjectReader::child(const std::string& key, Presence p
 
 void JsonObjectReader::accept(const std::vector<std::string>& keys) {
   seen_.insert(keys.begin(), keys.end());
+}
+
+void JsonObjectReader::validated(const std::function<void()>& validate) const {
+  try {
+    validate();
+  } catch (const std::invalid_argument& e) {
+    throw_input_error(source_, 0, e.what());
+  }
 }
 
 void JsonObjectReader::reject_unknown() const {

@@ -148,11 +148,7 @@ RadarOdometryParams radar_odometry_params_from_json(const nlohmann::json& j,
   r.read("fallback_sigma_xy_m", p.fallback_sigma_xy_m);
   read_deg(r, "fallback_sigma_theta_deg", p.fallback_sigma_theta_rad);
   r.reject_unknown();
-  try {
-    validate(p);
-  } catch (const std::invalid_argument& e) {
-    r.fail("", e.what());
-  }
+  r.validated([&] { validate(p); });
   return p;
 }
 

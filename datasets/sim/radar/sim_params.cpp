@@ -137,11 +137,7 @@ RadarSimParams sim_params_from_json(const nlohmann::json& json, const std::strin
     p.speckle_kernel =
         kernel == "reference" ? SpeckleKernel::kReference : SpeckleKernel::kVectorised;
   r.reject_unknown();
-  try {
-    validate(p);
-  } catch (const std::invalid_argument& e) {
-    r.fail("", e.what());
-  }
+  r.validated([&] { validate(p); });
   return p;
 }
 

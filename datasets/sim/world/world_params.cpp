@@ -162,11 +162,7 @@ WorldParams world_params_from_json(const nlohmann::json& j, const std::string& s
   WorldParams p;
   for (auto& [key, io] : fields(p)) io(nullptr, &r, key);
   r.reject_unknown();
-  try {
-    validate(p);
-  } catch (const std::invalid_argument& e) {
-    r.fail("", e.what());
-  }
+  r.validated([&] { validate(p); });
   return p;
 }
 

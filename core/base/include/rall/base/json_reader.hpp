@@ -6,6 +6,7 @@
 // ("<source>: unknown key '<key>'" for a key it does not know).
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <set>
 #include <string>
 #include <vector>
@@ -58,6 +59,9 @@ class JsonObjectReader {
   // Fails unless every key of the object is one of `known` (for a reader that reads each key
   // conditionally); call before reading.
   void require_known(const std::set<std::string>& known) const;
+
+  // Runs a struct's own validation; its std::invalid_argument becomes this reader's error.
+  void validated(const std::function<void()>& validate) const;
 
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
   const std::string& source() const { return source_; }
