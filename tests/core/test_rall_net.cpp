@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "error_of.hpp"
 #include "rall/core/nn/rall_net.hpp"
 #include "rall/core/nn/weights.hpp"
 #include "rall/core/tracking/measurement_model.hpp"
@@ -13,6 +14,8 @@
 
 using namespace rall::core;
 using namespace rall::core::nn;
+
+using rall::test::error_of;
 
 namespace {
 
@@ -30,15 +33,6 @@ std::pair<torch::Tensor, torch::Tensor> fixed_batch(int64_t n, int64_t size) {
   scan += 0.05 * torch::rand({n, 1, size, size});
   const torch::Tensor map = torch::roll(scan, {1, -1}, {2, 3}).clamp(0, 1);
   return {scan.clamp(0, 1), map};
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
 }
 
 // Conv biases followed by a normalisation that removes a per-channel constant: both convs of

@@ -4,11 +4,14 @@
 #include <filesystem>
 #include <fstream>
 
+#include "error_of.hpp"
 #include "rall/base/input_error.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 
 namespace fs = std::filesystem;
 using namespace rall::metrics;
+
+using rall::test::error_of;
 
 namespace {
 
@@ -18,15 +21,6 @@ fs::path temp_file(const std::string& name, const std::string& content) {
   const fs::path path = dir / name;
   std::ofstream(path) << content;
   return path;
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
 }
 
 }  // namespace
