@@ -5,7 +5,8 @@
 #   scripts/run_tracking_table.sh DATA_ROOT RUNS_DIR [FRAMES] [SEQUENCES...]
 # DATA_ROOT holds the sequence folders (rall dataset build NAME ... --out DATA_ROOT/NAME);
 # FRAMES is A:B (default 0:1000); the default sequences are oxford-sim-02 and dcc-sim-02.
-# RALL_THREADS (default 2) sets the torch threads of each run. The models are
+# RALL_THREADS (default 2) sets the torch threads of each run, RALL_PRECISION (default fp32:
+# the same figures on every CPU, where auto would pick bf16 on some) the networks'. The models are
 # results/models/quick-l12/model.safetensors and
 # results/models/quick-l12-l3/model.safetensors (skipped when absent).
 set -euo pipefail
@@ -27,7 +28,8 @@ track() {  # NAME ARGS...: one run, skipped when its report exists (rerun to res
     echo "kept $runs/$name"
     return
   fi
-  "$rall" track --frames "$frames" --out "$runs/$name" --threads "${RALL_THREADS:-2}" --quiet "$@"
+  "$rall" track --frames "$frames" --out "$runs/$name" --threads "${RALL_THREADS:-2}" \
+    --precision "${RALL_PRECISION:-fp32}" --resume --quiet "$@"
   echo "wrote $runs/$name"
 }
 for s in "${sequences[@]}"; do
