@@ -67,10 +67,6 @@ class SequenceTrackingSource : public core::TrackingSource {
   SequenceInputs& inputs_;
 };
 
-const char* odometry_name(core::OdometrySource source) {
-  return source == core::OdometrySource::kRecorded ? "file" : "icp";
-}
-
 // Everything the record depends on: a checkpoint made under another fingerprint is refused.
 // Not in it: --pipeline (the same record either way), --label and --diverge-frames (the report
 // only), --quiet, --checkpoint-every and --resume.
@@ -82,7 +78,7 @@ nlohmann::json run_fingerprint(const TrackArgs& args, const SequenceInputs& inpu
           {"preset", args.preset},
           {"filter", core::tracking_filter_name(args.filter)},
           {"measurement", core::measurement_kind_name(args.measurement)},
-          {"odometry", odometry_name(args.odometry)},
+          {"odometry", core::odometry_source_name(args.odometry)},
           {"frames", {first, end}},
           {"threads", args.threads},
           {"precision", args.precision},
@@ -144,7 +140,7 @@ nlohmann::json track_and_report(const TrackArgs& args) {
   method.measurement = measuring ? core::measurement_kind_name(args.measurement) : "none";
   method.training = network ? training_label(args) : "";
   method.label = method_label(method.filter, method.measurement, method.training);
-  method.odometry = odometry_name(odometry_source);
+  method.odometry = core::odometry_source_name(odometry_source);
   method.particles = filter == core::TrackingFilter::kParticle ? args.particles : 0;
   method.threads = args.threads;
   method.pipeline = core::frame_pipelining_name(options.pipelining);

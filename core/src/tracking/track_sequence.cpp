@@ -86,6 +86,10 @@ const char* frame_pipelining_name(FramePipelining pipelining) {
   return pipelining == FramePipelining::kOverlapped ? "overlap" : "sequential";
 }
 
+const char* odometry_source_name(OdometrySource source) {
+  return source == OdometrySource::kRecorded ? "file" : "icp";
+}
+
 OdometrySource odometry_source_from_name(const std::string& name) {
   if (name == "icp") return OdometrySource::kIcp;
   if (name == "file") return OdometrySource::kRecorded;

@@ -41,6 +41,7 @@ enum class OdometrySource {
 };
 // Throws std::invalid_argument naming the expected names.
 OdometrySource odometry_source_from_name(const std::string& name);
+const char* odometry_source_name(OdometrySource source);
 
 // The odometry and the scan side of the inputs do not depend on the filter, so frame k + 1's can
 // be made while frame k is measured; the map crop waits for frame k's estimate. Both give the
