@@ -21,6 +21,7 @@ add_library(rall_datasets STATIC
   src/pose_file.cpp
   src/sequence_json.cpp
   src/sequence.cpp
+  src/sweep_instant.cpp
   src/simulated_sequence.cpp
   src/named_sequences.cpp
   src/model_scan.cpp

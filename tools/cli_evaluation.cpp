@@ -25,10 +25,14 @@ std::vector<RegisteredCommand> register_evaluation_commands(CLI::App& app) {
       ->expected(3);
   evaluate->add_option("--cov", ev->cov, "Per-frame covariances (9 numbers per line)")
       ->check(CLI::ExistingFile);
-  evaluate->add_option("--align", ev->align, "ATE alignment: none | first | se2 | se3 | sim3")
-      ->capture_default_str();
-  evaluate->add_option("--rpg-align", ev->rpg_align, "Alignment whose scale RPG uses")
-      ->capture_default_str();
+  const std::vector<std::pair<std::string, metrics::Alignment>> alignments = {
+      {"none", metrics::Alignment::kNone},
+      {"first", metrics::Alignment::kFirst},
+      {"se2", metrics::Alignment::kSe2},
+      {"se3", metrics::Alignment::kSe3},
+      {"sim3", metrics::Alignment::kSim3}};
+  add_choice(evaluate, "--align", ev->align, alignments, "ATE alignment");
+  add_choice(evaluate, "--rpg-align", ev->rpg_align, alignments, "Alignment whose scale RPG uses");
   evaluate->add_option("--lengths", ev->lengths, "KITTI segment lengths in metres")->delimiter(',');
   evaluate->add_flag("--strict", ev->strict, "Different lengths of GT and estimate are an error");
   evaluate->add_option("--plot", ev->plot_dir,
@@ -45,6 +49,15 @@ std::vector<RegisteredCommand> register_evaluation_commands(CLI::App& app) {
       ->add_option("--stamps-unit", ev->stamps_unit, "Unit of the stamps files: s | ms | us | ns")
       ->check(CLI::IsMember({"s", "ms", "us", "ns"}))
       ->capture_default_str();
+  const std::vector<std::pair<std::string, datasets::SweepStamp>> sweep_stamps = {
+      {"mid-sweep", datasets::SweepStamp::kMidSweep},
+      {"first-azimuth", datasets::SweepStamp::kFirstAzimuth},
+      {"last-azimuth", datasets::SweepStamp::kLastAzimuth}};
+  add_choice(evaluate, "--gt-stamps-at", ev->gt_stamps_at, sweep_stamps,
+             "The sweep instant the GT's stamps name; moved to mid-sweep before pairing "
+             "(first-azimuth: RobotCar scan names, last-azimuth: MulRan radar files)");
+  add_choice(evaluate, "--est-stamps-at", ev->est_stamps_at, sweep_stamps,
+             "The sweep instant the estimate's stamps name (rall's own outputs: mid-sweep)");
   evaluate
       ->add_option("--t-max-diff", ev->t_max_diff_s,
                    "Largest stamp difference of a pair [s] (pairing by time, as evo's t_max_diff)")
@@ -55,9 +68,9 @@ std::vector<RegisteredCommand> register_evaluation_commands(CLI::App& app) {
   evaluate->add_option("--rpe-delta", ev->rpe_delta, "RPE pair distance (in --rpe-unit)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  evaluate->add_option("--rpe-unit", ev->rpe_unit, "frames | m (metres of GT path)")
-      ->check(CLI::IsMember({"frames", "m"}))
-      ->capture_default_str();
+  add_choice(evaluate, "--rpe-unit", ev->rpe_unit,
+             {{"frames", metrics::RpeUnit::kFrames}, {"m", metrics::RpeUnit::kMetres}},
+             "Unit of --rpe-delta: frames, or metres of GT path");
   evaluate->add_flag("--all-pairs", ev->rpe_all_pairs,
                      "RPE from every pose, not consecutive pairs (evo's --all_pairs)");
   evaluate->add_option("--out", ev->out, "Write the JSON report here");

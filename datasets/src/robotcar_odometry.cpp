@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "rall/base/input_error.hpp"
+#include "rall/datasets/sweep_instant.hpp"
 
 namespace rall::datasets {
 namespace {
@@ -135,7 +136,9 @@ metrics::Trajectory to_metrics_trajectory(const RobotCarTrajectory& trajectory) 
   for (std::size_t i = 0; i < trajectory.poses.size(); ++i) {
     const core::Pose2& p = trajectory.poses[i];
     out.poses.push_back(metrics::pose_from_xytheta(p.x, p.y, p.theta));
-    out.stamps_s.push_back(static_cast<double>(trajectory.stamps_us[i]) * 1e-6);
+    const int64_t mid_ns =
+        to_mid_sweep_ns(trajectory.stamps_us[i] * 1000, SweepStamp::kFirstAzimuth);
+    out.stamps_s.push_back(static_cast<double>(mid_ns) * 1e-9);
   }
   return out;
 }

@@ -16,6 +16,7 @@
 #include "rall/datasets/robotcar_odometry.hpp"
 #include "rall/datasets/robotcar_radar.hpp"
 #include "rall/datasets/simulated_sequence.hpp"
+#include "rall/datasets/sweep_instant.hpp"
 #include "rall/sim/radar_simulator.hpp"
 #include "rall/sim/sim_params.hpp"
 #include "rall/sim/sim_world.hpp"
@@ -60,8 +61,18 @@ std::vector<std::pair<int64_t, fs::path>> list_numbered_pngs(const fs::path& fol
   return files;
 }
 
-core::Pose2 interpolate(const MulRanGlobalPoses& gt, int64_t stamp, const fs::path& file) {
+// The GT at `stamp` (a sweep's middle), linear between the neighbouring rows. A simulated
+// sequence has one row per frame at exactly that instant (`exact`): a sequence written before
+// the rows moved from the last azimuth to mid-sweep fails here instead of shifting by half a
+// sweep.
+core::Pose2 interpolate(const MulRanGlobalPoses& gt, int64_t stamp, const fs::path& file,
+                        bool exact) {
   const auto it = std::lower_bound(gt.stamps_ns.begin(), gt.stamps_ns.end(), stamp);
+  if (exact && (it == gt.stamps_ns.end() || *it != stamp))
+    base::throw_input_error(file.string(), 0,
+                            "a simulated sequence needs a GT row at each sweep's middle; none at " +
+                                std::to_string(stamp) +
+                                " ns (written by an older rall? simulate it again)");
   if (it == gt.stamps_ns.end() || (it == gt.stamps_ns.begin() && *it != stamp))
     base::throw_input_error(file.string(), 0,
                             "no GT around radar stamp " + std::to_string(stamp) + " ns (GT spans " +
@@ -100,21 +111,31 @@ Sequence Sequence::open(const fs::path& dir) {
                                   " (first_frame + num_frames)");
   };
 
-  std::vector<std::pair<int64_t, fs::path>> radar;  // stamp in the layout's unit, file
+  std::vector<std::pair<int64_t, fs::path>> radar;  // the file's stamp in the layout's unit, file
+  SweepTiming timing;
+  if (d.layout != "release") timing.azimuths = sensor_of(d).azimuths;
   if (d.layout == "robotcar") {
     for (const auto& st : read_robotcar_timestamps(root / "radar.timestamps"))
       radar.emplace_back(st.stamp_us, root / "radar" / (std::to_string(st.stamp_us) + ".png"));
   } else if (d.layout == "mulran") {
     radar = list_numbered_pngs(root / "sensor_data/radar/polar", d.radar_source == "simulated");
     // A simulated MulRan sequence written with --describe-only (or partly rendered) has its
-    // radar stamps in global_pose.csv, one row per frame; missing files render on demand.
+    // sweeps' middles in global_pose.csv, one row per frame; missing files render on demand.
     if (d.radar_source == "simulated" && radar.size() < first + n) {
       radar.clear();
-      for (const int64_t stamp : read_mulran_global_pose(gt_path, std::nullopt).stamps_ns)
+      for (const int64_t mid : read_mulran_global_pose(gt_path, std::nullopt).stamps_ns) {
+        const int64_t stamp = from_mid_sweep_ns(mid, SweepStamp::kLastAzimuth, timing);
         radar.emplace_back(stamp,
                            root / "sensor_data/radar/polar" / (std::to_string(stamp) + ".png"));
+      }
     }
   }
+  // Each frame's stamp is its sweep's middle (sweep_instant.hpp), whatever the files are named by.
+  auto mid_sweep_ns = [&](std::size_t i) {
+    return d.layout == "robotcar"
+               ? to_mid_sweep_ns(radar[i].first * 1000, SweepStamp::kFirstAzimuth, timing)
+               : to_mid_sweep_ns(radar[i].first, SweepStamp::kLastAzimuth, timing);
+  };
 
   std::vector<core::Pose2> gt;
   if (d.gt_format == "rall") {
@@ -139,7 +160,8 @@ Sequence Sequence::open(const fs::path& dir) {
     if (d.utm_origin_m) origin = Eigen::Vector2d((*d.utm_origin_m)[0], (*d.utm_origin_m)[1]);
     const MulRanGlobalPoses poses = read_mulran_global_pose(gt_path, origin);
     for (std::size_t i = first; i < first + n; ++i)
-      gt.push_back(core::compose(d.gt_to_map, interpolate(poses, radar[i].first, gt_path)));
+      gt.push_back(core::compose(d.gt_to_map, interpolate(poses, mid_sweep_ns(i), gt_path,
+                                                          d.radar_source == "simulated")));
   }
 
   if (!radar.empty()) need(radar.size(), root);
@@ -151,7 +173,7 @@ Sequence Sequence::open(const fs::path& dir) {
       if (!d.radar_dir.empty())
         f.radar_file = resolve(root, d.radar_dir) / (std::to_string(first + k + 1) + ".png");
     } else if (!radar.empty()) {
-      f.stamp_ns = d.layout == "robotcar" ? radar[first + k].first * 1000 : radar[first + k].first;
+      f.stamp_ns = mid_sweep_ns(first + k);
       f.radar_file = radar[first + k].second;
     }
     s.frames_.push_back(f);

@@ -15,6 +15,7 @@
 #include "rall/datasets/pose_file.hpp"
 #include "rall/datasets/robotcar_radar.hpp"
 #include "rall/datasets/sequence.hpp"
+#include "rall/datasets/sweep_instant.hpp"
 #include "rall/sim/sim_world.hpp"
 
 namespace rall::datasets {
@@ -27,8 +28,19 @@ int64_t first_azimuth_ns(int route_frame, double period_s) {
   return kSimEpochNs + static_cast<int64_t>(std::llround(route_frame * period_s * 1e6)) * 1000;
 }
 
+SweepTiming sweep_timing(int azimuths) {
+  SweepTiming timing;
+  timing.azimuths = azimuths;
+  return timing;
+}
+
+int64_t mid_sweep_ns(int64_t first_ns, int azimuths) {
+  return to_mid_sweep_ns(first_ns, SweepStamp::kFirstAzimuth, sweep_timing(azimuths));
+}
+
 int64_t last_azimuth_ns(int64_t first_ns, int azimuths) {
-  return first_ns + static_cast<int64_t>(azimuths - 1) * 250'000'000 / azimuths;
+  return from_mid_sweep_ns(mid_sweep_ns(first_ns, azimuths), SweepStamp::kLastAzimuth,
+                           sweep_timing(azimuths));
 }
 
 fs::path scan_path(const fs::path& dir, const std::string& layout, int64_t first_ns, int azimuths) {
@@ -55,8 +67,10 @@ void write_robotcar_side_files(const SimulationRequest& r, const fs::path& dir) 
     const int64_t prev_us = first_azimuth_ns(f - 1, r.params.frame_period_s) / 1000;
     // The later scan's pose in the earlier scan's frame, in the dataset's y-right frame.
     const core::Pose2 step = core::between(r.route[f - 1], r.route[f]);
-    const int64_t half = static_cast<int64_t>(r.params.frame_period_s * 5e5);
-    csv += std::to_string(us + half) + "," + std::to_string(prev_us + half) + "," +
+    // The first two columns are the sweeps' middles, as in the dataset.
+    const int64_t half_us =
+        mid_sweep_offset_ns(SweepStamp::kFirstAzimuth, sweep_timing(r.sensor.azimuths)) / 1000;
+    csv += std::to_string(us + half_us) + "," + std::to_string(prev_us + half_us) + "," +
            format("%.9g,%.9g,0,0,0,%.9g,", step.x, -step.y, -step.theta) + std::to_string(us) +
            "," + std::to_string(prev_us) + "\n";
   }
@@ -70,8 +84,10 @@ void write_mulran_side_files(const SimulationRequest& r, const fs::path& dir) {
   char buf[320];
   for (int f = r.first; f < r.end; ++f) {
     const core::Pose2& p = r.route[f];
+    // The row stands at the sweep's middle, the instant a sequence interpolates its GT at; the
+    // simulated sweep is seen from one pose, so any instant of it would be as true.
     const int64_t stamp =
-        last_azimuth_ns(first_azimuth_ns(f, r.params.frame_period_s), r.sensor.azimuths);
+        mid_sweep_ns(first_azimuth_ns(f, r.params.frame_period_s), r.sensor.azimuths);
     const double c = std::cos(p.theta), s = std::sin(p.theta);
     std::snprintf(buf, sizeof buf, ",%.9f,%.9f,0,%.6f,%.9f,%.9f,0,%.6f,0,0,1,0\n", c, -s,
                   p.x + kSimUtmEasting, s, c, p.y + kSimUtmNorthing);

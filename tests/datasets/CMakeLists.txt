@@ -6,6 +6,7 @@ rall_add_test(test_datasets_radar
   test_radar_malformed.cpp
   test_azimuth_direction_on_maps.cpp
   test_png_decode.cpp
+  test_sweep_instant.cpp
   LIBS rall_datasets)
 # The PNG tests build their files with libdeflate (filters and chunks chosen per case).
 target_link_libraries(test_datasets_radar PRIVATE ${LIBDEFLATE_LIBRARY})

@@ -38,7 +38,10 @@ TEST(RobotCarOdometry, TenRelativePosesJoinTheElevenSampleScans) {
 
   const auto metrics_trajectory = to_metrics_trajectory(trajectory);
   ASSERT_EQ(metrics_trajectory.size(), 11u);
-  EXPECT_NEAR(metrics_trajectory.stamps_s.front(), 1547131046.353776, 1e-6);
+  // Stamped at the sweeps' middles: the first scan's name + 125 ms, within 3 ms of the mid-sweep
+  // time the csv itself gives that scan (its source_timestamp column).
+  EXPECT_NEAR(metrics_trajectory.stamps_s.front(), 1547131046.478776, 1e-6);
+  EXPECT_NEAR(metrics_trajectory.stamps_s.front(), 1547131046.480034, 3e-3);
 }
 
 TEST(RobotCarOdometry, RightwardMotionBecomesNegativeY) {

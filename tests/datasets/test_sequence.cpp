@@ -144,6 +144,37 @@ TEST(SimulatedSequence, RobotCarRowsFollowThePublishedLayout) {
   }
 }
 
+// A simulated MulRan sequence: files named by the last azimuth, frames stamped and GT rows
+// written at the sweeps' middles; rows at the old instant (the last azimuth) are refused.
+TEST(SimulatedSequence, MulRanFramesStandAtMidSweep) {
+  const fs::path root = fs::temp_directory_path() / "rall_seq_mulran_mid_sweep";
+  fs::remove_all(root);
+  const auto f = test::make_sim_fixture(root / "world");
+  datasets::write_simulated_sequence(request(f, "mulran"), root / "seq");
+  const datasets::Sequence s = datasets::Sequence::open(root / "seq");
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const int64_t named = std::stoll(s.frame(i).radar_file.stem().string());
+    EXPECT_EQ(s.frame(i).stamp_ns, named - 124'375'000) << i;  // P/2 - 399/400 P
+  }
+
+  std::ifstream in(root / "seq/global_pose.csv");
+  std::string rows, line;
+  while (std::getline(in, line)) {
+    const std::size_t comma = line.find(',');
+    rows +=
+        std::to_string(std::stoll(line.substr(0, comma)) + 124'375'000) + line.substr(comma) + "\n";
+  }
+  in.close();
+  std::ofstream(root / "seq/global_pose.csv") << rows;
+  try {
+    datasets::Sequence::open(root / "seq");
+    ADD_FAILURE() << "rows at the last azimuth opened";
+  } catch (const base::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("global_pose.csv"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("simulate it again"), std::string::npos) << e.what();
+  }
+}
+
 // The real RobotCar sample through the same Sequence, its sequence.json kept outside the
 // read-only download.
 TEST(RealSequence, RobotCarSampleOpensThroughSequenceJson) {
@@ -158,7 +189,8 @@ TEST(RealSequence, RobotCarSampleOpensThroughSequenceJson) {
   const datasets::Sequence s = datasets::Sequence::open(dir);
   ASSERT_EQ(s.size(), 11u);
   EXPECT_EQ(s.description().radar_source, "real");
-  EXPECT_EQ(s.frame(0).stamp_ns, 1547131046353776LL * 1000);
+  // The frame's stamp is its sweep's middle: the scan's name (its first azimuth) + 125 ms.
+  EXPECT_EQ(s.frame(0).stamp_ns, 1547131046353776LL * 1000 + 125'000'000);
   EXPECT_NEAR(s.frame(0).gt.x, 10.0, 1e-12);
   EXPECT_NEAR(s.frame(0).gt.theta, 0.5, 1e-12);
   // 19.4 m in ten 0.25 s steps on the sample, along the start heading.
@@ -168,7 +200,12 @@ TEST(RealSequence, RobotCarSampleOpensThroughSequenceJson) {
   EXPECT_NEAR(heading, 0.5, 0.2);
   const core::PolarScan scan = s.scan(3);
   EXPECT_EQ(scan.bin_count(), 3768);
-  EXPECT_EQ(scan.stamp_ns, s.frame(3).stamp_ns);
+  // The scan keeps the stamp it is named by; the frame's is half a revolution later and lies
+  // within 3 ms of the middle of the scan's own azimuth stamps.
+  EXPECT_EQ(scan.stamp_ns, scan.azimuth_stamps_ns.front());
+  EXPECT_EQ(s.frame(3).stamp_ns, scan.azimuth_stamps_ns.front() + 125'000'000);
+  const int64_t middle = (scan.azimuth_stamps_ns.front() + scan.azimuth_stamps_ns.back()) / 2;
+  EXPECT_NEAR(static_cast<double>(s.frame(3).stamp_ns - middle), 0.0, 3e6);
 }
 
 // The release layout: GT lines and the release's pre-rendered cartesian images <i+1>.png.

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # rall evaluate and rall convert on the datasets' own pose files: the real RobotCar
-# radar_odometry.csv chained from --gt-start (stamps: the scans' file names), a MulRan
+# radar_odometry.csv chained from --gt-start (stamps: the sweeps' middles, 125 ms after the
+# scans' file names), a MulRan
 # global_pose.csv, and a radar_odometry.csv whose rows break the chain (exit 2 naming the line).
 set -euo pipefail
 rall="$1"; data="$2"; work="$3"
@@ -11,14 +12,14 @@ fail() { echo "FAIL: $*"; exit 1; }
 ro="$data/robotcar-sample/gt/radar_odometry.csv"
 rows=$(($(wc -l < "$ro") - 1))
 
-# The chain as TUM: one pose per scan, stamped by the scan's file name, from the given start.
+# The chain as TUM: one pose per scan, stamped at its sweep's middle, from the given start.
 "$rall" convert --in "$ro" --from robotcar-ro --to tum --start 10 5 30 --out "$work/ro.tum" > /dev/null
 test "$(wc -l < "$work/ro.tum")" -eq $((rows + 1)) || fail "expected $((rows + 1)) poses"
 first_scan=$(awk -F, 'NR == 2 { print $10 }' "$ro")
 read -r t x y _ < "$work/ro.tum"
 python3 -c "import sys; t, x, y, s = map(float, sys.argv[1:]); \
-assert abs(t - s * 1e-6) < 1e-6 and abs(x - 10) < 1e-9 and abs(y - 5) < 1e-9, (t, x, y)" \
-  "$t" "$x" "$y" "$first_scan" || fail "the first pose is not the start at the first scan's stamp"
+assert abs(t - (s * 1e-6 + 0.125)) < 1e-6 and abs(x - 10) < 1e-9 and abs(y - 5) < 1e-9, (t, x, y)" \
+  "$t" "$x" "$y" "$first_scan" || fail "the first pose is not the start at the first sweep's middle"
 
 # Against itself by stamp, half the poses thinned out of the estimate: all of those pair, ATE 0.
 awk 'NR % 2 == 1' "$work/ro.tum" > "$work/half.tum"
@@ -31,6 +32,27 @@ a = r["association"]
 assert a["by"] == "timestamp" and a["matched"] == int(sys.argv[2]), a
 assert r["ate"]["trans_rmse_m"] < 1e-6, r["ate"]
 assert r["formats"]["gt"] == "robotcar-ro" and r["formats"]["gt_start"]["theta_deg"] == 30, r["formats"]
+PY
+
+# An estimate stamped by the scans' names (first azimuth, as some tools write): without
+# --est-stamps-at it is half a sweep early and no pose lies within 0.1 s; with it, all pair.
+awk '{ printf "%.6f", $1 - 0.125; for (i = 2; i <= NF; ++i) printf " %s", $i; print "" }' \
+  "$work/half.tum" > "$work/named.tum"
+set +e
+"$rall" evaluate --gt "$ro" --gt-format robotcar-ro --gt-start 10 5 30 --est "$work/named.tum" \
+  --format tum --t-max-diff 0.1 > /dev/null 2> "$work/err.txt"
+rc=$?
+set -e
+test "$rc" -eq 2 || fail "stamps half a sweep off paired (exit $rc, expected 2)"
+"$rall" evaluate --gt "$ro" --gt-format robotcar-ro --gt-start 10 5 30 --est "$work/named.tum" \
+  --format tum --t-max-diff 0.1 --est-stamps-at first-azimuth --out "$work/named.json" > /dev/null
+python3 - "$work/named.json" "$(wc -l < "$work/half.tum")" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+a = r["association"]
+assert a["matched"] == int(sys.argv[2]) and a["est_stamps_at"] == "first-azimuth", a
+assert a["gt_stamps_at"] == "mid-sweep" and a["paired_at"] == "mid-sweep", a
+assert r["ate"]["trans_rmse_m"] < 1e-5, r["ate"]
 PY
 
 # MulRan global_pose.csv (ns stamps, 3x4 rows in UTM): the origin is the first position.

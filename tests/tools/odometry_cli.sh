@@ -14,8 +14,9 @@ ln -sf "$data/rall-official/maps/oxford_laser_map.png" "$work/map.png"
 test "$(wc -l < "$work/odom.txt")" -eq 10
 test "$(wc -l < "$work/odom.tum")" -eq 11
 test "$(wc -l < "$work/odom.kitti")" -eq 11
-# TUM stamps are the scans' (RobotCar names them by microsecond): 1547131046.35378 first.
-head -1 "$work/odom.tum" | grep -q '^1547131046\.35'
+# TUM stamps are the sweeps' middles: the first scan is named 1547131046353776 (its first
+# azimuth, in microseconds), so its stamp is 125 ms later.
+head -1 "$work/odom.tum" | grep -q '^1547131046\.478'
 awk 'NR > 1 && $1 <= last { print "stamps must increase"; exit 1 } { last = $1 }' "$work/odom.tum"
 awk '{ if ($1 < 1.5 || $1 > 2.6) { print "step " NR " forward " $1 " m"; bad = 1 } } END { exit bad }' "$work/odom.txt"
 grep -q '"radar_source": "real"' "$work/report.json"

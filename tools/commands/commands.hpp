@@ -5,19 +5,28 @@
 #include <string>
 #include <vector>
 
+#include "rall/datasets/sweep_instant.hpp"
+#include "rall/metrics/alignment.hpp"
+#include "rall/metrics/rpe.hpp"
 #include "rall/sim/sim_params.hpp"
 
 namespace rall::tools {
 
 struct EvaluateArgs {
-  std::string gt, est, format, gt_format, cov, align = "none", rpg_align = "sim3", out;
+  std::string gt, est, format, gt_format, cov, out;
+  metrics::Alignment align = metrics::Alignment::kNone;
+  metrics::Alignment rpg_align = metrics::Alignment::kSim3;  // whose scale RPG uses
   std::string plot_dir, map;          // --plot DIR, --map MAP.json (the plots' background)
   std::string gt_stamps, est_stamps;  // stamps for formats without them (first column per line)
   std::string stamps_unit = "s";      // of the stamps files: s | ms | us | ns
+  // The sweep instant each side's stamps name (sweep_instant.hpp); moved to mid-sweep before
+  // pairing. The project's own outputs and dataset pose files are at mid-sweep already.
+  datasets::SweepStamp gt_stamps_at = datasets::SweepStamp::kMidSweep;
+  datasets::SweepStamp est_stamps_at = datasets::SweepStamp::kMidSweep;
   double t_max_diff_s = 0.125, t_offset_s = 0.0;
   std::vector<double> gt_start = {0.0, 0.0, 0.0};  // x y theta_deg of robotcar-ro's first scan
   double rpe_delta = 1.0;
-  std::string rpe_unit = "frames";
+  metrics::RpeUnit rpe_unit = metrics::RpeUnit::kFrames;
   bool rpe_all_pairs = false;
   std::vector<int> lengths;
   bool strict = false;

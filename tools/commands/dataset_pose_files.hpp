@@ -3,11 +3,11 @@
 // formats (rall, rall-rel, kitti, tum):
 //   robotcar-ro    gt/radar_odometry.csv, relative; chained in file order from --gt-start
 //   mulran-global  global_pose.csv, absolute (UTM less the first pose's position)
-// Stamps follow the radar files, as the sequences' frames (and so `rall track`'s est.tum) do:
-// robotcar-ro takes its radar columns (source_ / destination_radar_timestamp, the scans' file
-// names, their first azimuth), not its first two (mid-sweep times ~125 ms later that match no
-// file); mulran-global keeps the INS stamps, which a MulRan sequence interpolates at its ray
-// files' names (their last azimuth).
+// Stamps are the sweeps' middles, as the sequences' frames (and so `rall track`'s est.tum) are
+// (rall/datasets/sweep_instant.hpp): robotcar-ro chains its radar columns (source_ /
+// destination_radar_timestamp, the scans' file names, their first azimuth) and stamps each scan
+// 125 ms after its name, within 3 ms of the row's own mid-sweep first columns; mulran-global
+// keeps the INS stamps, which a MulRan sequence interpolates at its sweeps' middles.
 #include <filesystem>
 #include <optional>
 #include <string>

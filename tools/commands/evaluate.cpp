@@ -25,6 +25,13 @@ TrajectoryFormat resolve_format(const std::string& requested, const std::string&
                            : metrics::parse_trajectory_format(requested);
 }
 
+// Stamps that name another instant of the sweep move to its middle, as the dataset pose files'
+// and rall's outputs are (a sweep of the datasets' 400 azimuths at 4 Hz).
+void move_to_mid_sweep(metrics::Trajectory& trajectory, datasets::SweepStamp named) {
+  const double offset_s = static_cast<double>(datasets::mid_sweep_offset_ns(named)) * 1e-9;
+  for (double& stamp : trajectory.stamps_s) stamp += offset_s;
+}
+
 // By timestamp when both sides have stamps (keeping only the pairs, in place), else by index.
 nlohmann::json pair_poses(metrics::Trajectory& gt, metrics::Trajectory& est,
                           std::optional<std::vector<metrics::Cov3>>& covariances,
@@ -56,7 +63,10 @@ nlohmann::json pair_poses(metrics::Trajectory& gt, metrics::Trajectory& est,
           {"est_unmatched", a.est_unmatched},
           {"max_abs_diff_s", a.max_abs_diff_s},
           {"t_max_diff_s", args.t_max_diff_s},
-          {"t_offset_s", args.t_offset_s}};
+          {"t_offset_s", args.t_offset_s},
+          {"gt_stamps_at", datasets::sweep_stamp_name(args.gt_stamps_at)},
+          {"est_stamps_at", datasets::sweep_stamp_name(args.est_stamps_at)},
+          {"paired_at", "mid-sweep"}};
 }
 
 }  // namespace
@@ -93,6 +103,8 @@ int run_evaluate(const EvaluateArgs& args) {
   const double scale = metrics::seconds_per_stamp_unit(args.stamps_unit);
   if (!args.gt_stamps.empty()) metrics::attach_stamps(gt, args.gt_stamps, scale);
   if (!args.est_stamps.empty()) metrics::attach_stamps(est, args.est_stamps, scale);
+  move_to_mid_sweep(gt, args.gt_stamps_at);
+  move_to_mid_sweep(est, args.est_stamps_at);
   std::optional<std::vector<metrics::Cov3>> covariances;
   std::vector<std::filesystem::path> inputs = {args.gt, args.est};
   if (!args.cov.empty()) {
@@ -121,10 +133,10 @@ int run_evaluate(const EvaluateArgs& args) {
   }
 
   metrics::EvaluationOptions options;
-  options.ate_align = metrics::parse_alignment(args.align);
-  options.rpg.align = metrics::parse_alignment(args.rpg_align);
+  options.ate_align = args.align;
+  options.rpg.align = args.rpg_align;
   if (!args.lengths.empty()) options.kitti_lengths_m = args.lengths;
-  options.rpe = {args.rpe_delta, metrics::parse_rpe_unit(args.rpe_unit), args.rpe_all_pairs};
+  options.rpe = {args.rpe_delta, args.rpe_unit, args.rpe_all_pairs};
 
   nlohmann::json report = metrics::evaluate_trajectory(gt, est, covariances, options);
   report["formats"] = {

@@ -42,7 +42,8 @@ RobotCarTrajectory integrate_robotcar_odometry(const std::vector<RobotCarOdometr
                                                const std::vector<int64_t>& scan_stamps_us,
                                                const core::Pose2& start = {});
 
-// For the metrics: SE(3) poses on the plane with stamps in seconds.
+// For the metrics: SE(3) poses on the plane, stamped at their sweeps' middles in seconds (the
+// scans' names + 125 ms; sweep_instant.hpp).
 metrics::Trajectory to_metrics_trajectory(const RobotCarTrajectory& trajectory);
 
 }  // namespace rall::datasets

@@ -90,7 +90,7 @@ void write_sequence_json(const std::filesystem::path& path, const SequenceDescri
 core::RadarSensor sensor_of(const SequenceDescription& d);
 
 struct SequenceFrame {
-  int64_t stamp_ns = 0;
+  int64_t stamp_ns = 0;  // the sweep's middle (sweep_instant.hpp); release: frame index / 4 Hz
   std::filesystem::path radar_file;  // may not exist for simulated data rendered on demand
   core::Pose2 gt;                    // map frame
 };
