@@ -22,6 +22,7 @@ add_library(rall_datasets STATIC
   src/sequence_json.cpp
   src/sequence.cpp
   src/sweep_instant.cpp
+  src/sequence_kinds.cpp
   src/simulated_sequence.cpp
   src/named_sequences.cpp
   src/model_scan.cpp

@@ -13,6 +13,10 @@ namespace rall::tools {
 namespace {
 constexpr const char* kDescribeOnlyHelp =
     "Write sequence.json, GT and odometry only; frames render on demand when read";
+// The layouts a download or a simulation is in (release folders are made by dataset build).
+const std::vector<std::pair<std::string, datasets::SequenceLayout>> kRealLayouts = {
+    {"robotcar", datasets::SequenceLayout::kRobotCar},
+    {"mulran", datasets::SequenceLayout::kMulRan}};
 }  // namespace
 
 std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app) {
@@ -95,9 +99,7 @@ std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app) {
       ->check(CLI::IsMember({"cts350x", "cir204h"}));
   simulate->add_option("--frames", sa->frames, "A:B, half-open (default: all)");
   simulate->add_option("--seed", sa->seed, "Simulator seed")->capture_default_str();
-  simulate->add_option("--layout", sa->layout, "robotcar | mulran")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"robotcar", "mulran"}));
+  add_choice(simulate, "--layout", sa->layout, kRealLayouts, "Dataset layout to write");
   simulate->add_option("--params", sa->params, "Simulator parameters JSON")
       ->check(CLI::ExistingFile);
   simulate
@@ -134,9 +136,7 @@ std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app) {
   dinit->add_option("data", dn->data, "The download's sequence folder")
       ->required()
       ->check(CLI::ExistingDirectory);
-  dinit->add_option("--layout", dn->layout, "robotcar | mulran")
-      ->required()
-      ->check(CLI::IsMember({"robotcar", "mulran"}));
+  add_choice(dinit, "--layout", dn->layout, kRealLayouts, "The download's layout")->required();
   dinit->add_option("--map", dn->map, "map.json of the prior map")
       ->required()
       ->check(CLI::ExistingFile);

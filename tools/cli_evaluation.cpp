@@ -6,6 +6,14 @@
 
 namespace rall::tools {
 
+namespace {
+const std::vector<std::pair<std::string, metrics::StampUnit>> kStampUnits = {
+    {"s", metrics::StampUnit::kSeconds},
+    {"ms", metrics::StampUnit::kMilliseconds},
+    {"us", metrics::StampUnit::kMicroseconds},
+    {"ns", metrics::StampUnit::kNanoseconds}};
+}  // namespace
+
 std::vector<RegisteredCommand> register_evaluation_commands(CLI::App& app) {
   auto ev = std::make_shared<EvaluateArgs>();
   auto* evaluate = app.add_subcommand("evaluate", "Evaluate an estimated trajectory against GT");
@@ -45,10 +53,7 @@ std::vector<RegisteredCommand> register_evaluation_commands(CLI::App& app) {
       ->check(CLI::ExistingFile);
   evaluate->add_option("--est-stamps", ev->est_stamps, "Stamps of the estimated poses")
       ->check(CLI::ExistingFile);
-  evaluate
-      ->add_option("--stamps-unit", ev->stamps_unit, "Unit of the stamps files: s | ms | us | ns")
-      ->check(CLI::IsMember({"s", "ms", "us", "ns"}))
-      ->capture_default_str();
+  add_choice(evaluate, "--stamps-unit", ev->stamps_unit, kStampUnits, "Unit of the stamps files");
   const std::vector<std::pair<std::string, datasets::SweepStamp>> sweep_stamps = {
       {"mid-sweep", datasets::SweepStamp::kMidSweep},
       {"first-azimuth", datasets::SweepStamp::kFirstAzimuth},
@@ -88,9 +93,7 @@ std::vector<RegisteredCommand> register_evaluation_commands(CLI::App& app) {
   convert->add_option("--out", cv->out, "Output file (written atomically)")->required();
   convert->add_option("--stamps", cv->stamps, "Stamps of the poses (first number per line)")
       ->check(CLI::ExistingFile);
-  convert->add_option("--stamps-unit", cv->stamps_unit, "s | ms | us | ns")
-      ->check(CLI::IsMember({"s", "ms", "us", "ns"}))
-      ->capture_default_str();
+  add_choice(convert, "--stamps-unit", cv->stamps_unit, kStampUnits, "Unit of the stamps file");
   convert
       ->add_option("--start", cv->start,
                    "X Y THETA_DEG where rall-rel steps (or robotcar-ro's first scan) begin")

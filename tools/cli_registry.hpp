@@ -24,7 +24,7 @@ inline void add_precision_option(CLI::App* command, std::string& precision) {
 }
 
 // An option bound straight to an enum: the names are the CLI's, any other value is a
-// validation error (exit 2), and --help shows the names and the default's.
+// validation error (exit 2) that lists them, and --help shows the names and the default's.
 template <typename E>
 CLI::Option* add_choice(CLI::App* command, const std::string& name, E& target,
                         const std::vector<std::pair<std::string, E>>& choices,
@@ -36,9 +36,16 @@ CLI::Option* add_choice(CLI::App* command, const std::string& name, E& target,
     names += (names.empty() ? "" : "|") + text;
     if (value == target) default_name = text;
   }
-  return command->add_option(name, target, help)
-      ->transform(CLI::CheckedTransformer(by_name).description(names))
-      ->default_str(default_name);
+  // CLI11 reads an enum as its underlying integer: a known name becomes that integer.
+  CLI::Validator to_enum(
+      [by_name, names](std::string& value) -> std::string {
+        const auto it = by_name.find(value);
+        if (it == by_name.end()) return "'" + value + "' is not one of " + names;
+        value = std::to_string(static_cast<long long>(it->second));
+        return "";
+      },
+      names);
+  return command->add_option(name, target, help)->transform(to_enum)->default_str(default_name);
 }
 
 struct RegisteredCommand {

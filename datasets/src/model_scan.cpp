@@ -23,7 +23,8 @@ ModelScanImages::ModelScanImages(const core::ModelConfig& config, double source_
       converter_(fine_grid(config, factor_)) {}
 
 cv::Mat ModelScanImages::operator()(const Sequence& sequence, std::size_t frame) {
-  if (sequence.description().layout != "release") return (*this)(sequence.scan(frame));
+  if (sequence.description().layout != SequenceLayout::kRelease)
+    return (*this)(sequence.scan(frame));
   if (config_.scan_filter.kind != core::ScanFilter::kNone)
     throw std::invalid_argument(sequence.dir().string() +
                                 ": the release layout has no polar scans for the model's scan "

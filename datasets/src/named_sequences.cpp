@@ -23,7 +23,7 @@ const std::vector<NamedSimSequence>& named_sim_sequences() {
     for (const ReleaseSequence& r : release_sequences()) {
       const bool robotcar = r.group == "RobotCar";
       out.push_back({sim_name(r.name), r, robotcar ? "cts350x" : "cir204h",
-                     robotcar ? "robotcar" : "mulran", seed++});
+                     robotcar ? SequenceLayout::kRobotCar : SequenceLayout::kMulRan, seed++});
     }
     return out;
   }();

@@ -113,15 +113,16 @@ Sequence Sequence::open(const fs::path& dir) {
 
   std::vector<std::pair<int64_t, fs::path>> radar;  // the file's stamp in the layout's unit, file
   SweepTiming timing;
-  if (d.layout != "release") timing.azimuths = sensor_of(d).azimuths;
-  if (d.layout == "robotcar") {
+  if (d.layout != SequenceLayout::kRelease) timing.azimuths = sensor_of(d).azimuths;
+  const bool simulated = d.radar_source == RadarSource::kSimulated;
+  if (d.layout == SequenceLayout::kRobotCar) {
     for (const auto& st : read_robotcar_timestamps(root / "radar.timestamps"))
       radar.emplace_back(st.stamp_us, root / "radar" / (std::to_string(st.stamp_us) + ".png"));
-  } else if (d.layout == "mulran") {
-    radar = list_numbered_pngs(root / "sensor_data/radar/polar", d.radar_source == "simulated");
+  } else if (d.layout == SequenceLayout::kMulRan) {
+    radar = list_numbered_pngs(root / "sensor_data/radar/polar", simulated);
     // A simulated MulRan sequence written with --describe-only (or partly rendered) has its
     // sweeps' middles in global_pose.csv, one row per frame; missing files render on demand.
-    if (d.radar_source == "simulated" && radar.size() < first + n) {
+    if (simulated && radar.size() < first + n) {
       radar.clear();
       for (const int64_t mid : read_mulran_global_pose(gt_path, std::nullopt).stamps_ns) {
         const int64_t stamp = from_mid_sweep_ns(mid, SweepStamp::kLastAzimuth, timing);
@@ -132,43 +133,50 @@ Sequence Sequence::open(const fs::path& dir) {
   }
   // Each frame's stamp is its sweep's middle (sweep_instant.hpp), whatever the files are named by.
   auto mid_sweep_ns = [&](std::size_t i) {
-    return d.layout == "robotcar"
+    return d.layout == SequenceLayout::kRobotCar
                ? to_mid_sweep_ns(radar[i].first * 1000, SweepStamp::kFirstAzimuth, timing)
                : to_mid_sweep_ns(radar[i].first, SweepStamp::kLastAzimuth, timing);
   };
 
   std::vector<core::Pose2> gt;
-  if (d.gt_format == "rall") {
-    gt = read_pose2_file(gt_path);
-    need(gt.size(), gt_path);
-    gt = std::vector<core::Pose2>(gt.begin() + first, gt.begin() + first + n);
-    for (core::Pose2& p : gt) p = core::compose(d.gt_to_map, p);
-  } else if (d.gt_format == "robotcar-radar-odometry") {
-    need(radar.size(), root / "radar.timestamps");
-    std::vector<int64_t> stamps;
-    for (std::size_t i = first; i < first + n; ++i) stamps.push_back(radar[i].first);
-    const auto chain =
-        integrate_robotcar_odometry(read_robotcar_radar_odometry(gt_path), stamps, d.gt_to_map);
-    if (chain.poses.size() < n)
-      base::throw_input_error(gt_path.string(), 0,
-                              "joins only " + std::to_string(chain.poses.size()) + " of the " +
-                                  std::to_string(n) + " scans into a trajectory");
-    gt = chain.poses;
-  } else {  // mulran-global-pose
-    need(radar.size(), root / "sensor_data/radar/polar");
-    std::optional<Eigen::Vector2d> origin;
-    if (d.utm_origin_m) origin = Eigen::Vector2d((*d.utm_origin_m)[0], (*d.utm_origin_m)[1]);
-    const MulRanGlobalPoses poses = read_mulran_global_pose(gt_path, origin);
-    for (std::size_t i = first; i < first + n; ++i)
-      gt.push_back(core::compose(d.gt_to_map, interpolate(poses, mid_sweep_ns(i), gt_path,
-                                                          d.radar_source == "simulated")));
+  switch (d.gt_format) {
+    case GtFormat::kRall: {
+      gt = read_pose2_file(gt_path);
+      need(gt.size(), gt_path);
+      gt = std::vector<core::Pose2>(gt.begin() + first, gt.begin() + first + n);
+      for (core::Pose2& p : gt) p = core::compose(d.gt_to_map, p);
+      break;
+    }
+    case GtFormat::kRobotCarRadarOdometry: {
+      need(radar.size(), root / "radar.timestamps");
+      std::vector<int64_t> stamps;
+      for (std::size_t i = first; i < first + n; ++i) stamps.push_back(radar[i].first);
+      const auto chain =
+          integrate_robotcar_odometry(read_robotcar_radar_odometry(gt_path), stamps, d.gt_to_map);
+      if (chain.poses.size() < n)
+        base::throw_input_error(gt_path.string(), 0,
+                                "joins only " + std::to_string(chain.poses.size()) + " of the " +
+                                    std::to_string(n) + " scans into a trajectory");
+      gt = chain.poses;
+      break;
+    }
+    case GtFormat::kMulRanGlobalPose: {
+      need(radar.size(), root / "sensor_data/radar/polar");
+      std::optional<Eigen::Vector2d> origin;
+      if (d.utm_origin_m) origin = Eigen::Vector2d((*d.utm_origin_m)[0], (*d.utm_origin_m)[1]);
+      const MulRanGlobalPoses poses = read_mulran_global_pose(gt_path, origin);
+      for (std::size_t i = first; i < first + n; ++i)
+        gt.push_back(
+            core::compose(d.gt_to_map, interpolate(poses, mid_sweep_ns(i), gt_path, simulated)));
+      break;
+    }
   }
 
   if (!radar.empty()) need(radar.size(), root);
   for (std::size_t k = 0; k < n; ++k) {
     SequenceFrame f;
     f.gt = gt[k];
-    if (d.layout == "release") {
+    if (d.layout == SequenceLayout::kRelease) {
       f.stamp_ns = static_cast<int64_t>(k) * 250'000'000;  // the release has no stamps: 4 Hz
       if (!d.radar_dir.empty())
         f.radar_file = resolve(root, d.radar_dir) / (std::to_string(first + k + 1) + ".png");
@@ -191,30 +199,30 @@ Sequence Sequence::open(const fs::path& dir) {
   return s;
 }
 
-SequenceDescription describe_real_sequence(const fs::path& data_dir, const std::string& layout,
+SequenceDescription describe_real_sequence(const fs::path& data_dir, SequenceLayout layout,
                                            const std::string& map_json, const std::string& name) {
   SequenceDescription d;
   d.name = name;
   d.layout = layout;
   d.map = map_json;
   d.data_dir = fs::absolute(data_dir).lexically_normal().string();
-  d.radar_source = "real";
-  if (layout == "robotcar") {
+  d.radar_source = RadarSource::kReal;
+  if (layout == SequenceLayout::kRobotCar) {
     d.sensor = "cts350x";
     d.range_res_m = core::cts350x().range_res_m;
     d.gt_file = "gt/radar_odometry.csv";
-    d.gt_format = "robotcar-radar-odometry";
+    d.gt_format = GtFormat::kRobotCarRadarOdometry;
     d.num_frames = static_cast<int>(read_robotcar_timestamps(data_dir / "radar.timestamps").size());
-  } else if (layout == "mulran") {
+  } else if (layout == SequenceLayout::kMulRan) {
     d.sensor = "cir204h";
     d.range_res_m = core::cir204h().range_res_m;
     d.gt_file = "global_pose.csv";
-    d.gt_format = "mulran-global-pose";
+    d.gt_format = GtFormat::kMulRanGlobalPose;
     d.num_frames =
         static_cast<int>(list_numbered_pngs(data_dir / "sensor_data/radar/polar").size());
   } else {
-    throw std::invalid_argument("describe_real_sequence: layout must be robotcar or mulran, got '" +
-                                layout + "'");
+    throw std::invalid_argument("describe_real_sequence: layout must be robotcar or mulran, got " +
+                                name_of(layout));
   }
   if (!fs::exists(data_dir / d.gt_file))
     base::throw_input_error((data_dir / d.gt_file).string(), 0, "missing GT of the layout");
@@ -234,15 +242,16 @@ fs::path Sequence::map_json() const {
 core::PolarScan Sequence::scan(std::size_t i) const {
   const SequenceFrame& f = frames_.at(i);
   const core::RadarSensor sensor = sensor_of(description_);
-  if (description_.layout == "release")
+  if (description_.layout == SequenceLayout::kRelease)
     throw std::invalid_argument("frame " + std::to_string(i) +
                                 ": the release layout holds pre-rendered cartesian images, no "
                                 "polar scans (use Sequence::cartesian)");
   if (!f.radar_file.empty() && fs::exists(f.radar_file)) {
-    if (description_.layout == "robotcar") return read_robotcar_scan(f.radar_file, sensor);
+    if (description_.layout == SequenceLayout::kRobotCar)
+      return read_robotcar_scan(f.radar_file, sensor);
     return read_mulran_polar_png(f.radar_file, sensor);
   }
-  if (description_.radar_source != "simulated")
+  if (description_.radar_source != RadarSource::kSimulated)
     base::throw_input_error(f.radar_file.empty() ? dir_.string() : f.radar_file.string(), 0,
                             "missing radar scan of frame " + std::to_string(i));
   return render_on_demand(i, nullptr);
@@ -302,7 +311,7 @@ core::PolarScan Sequence::scan_rendered_with(std::size_t i,
 }
 
 cv::Mat Sequence::cartesian(std::size_t i, const CartesianGrid& grid) const {
-  if (description_.layout != "release") return polar_to_cartesian(scan(i), grid);
+  if (description_.layout != SequenceLayout::kRelease) return polar_to_cartesian(scan(i), grid);
   const SequenceFrame& f = frames_.at(i);
   if (f.radar_file.empty())
     base::throw_input_error((dir_ / "sequence.json").string(), 0,
@@ -326,16 +335,16 @@ SequenceDescription describe_release_sequence(const fs::path& release_root,
   check_release_folder(release_root, {*seq});
   SequenceDescription d;
   d.name = seq->name;
-  d.layout = "release";
+  d.layout = SequenceLayout::kRelease;
   const bool robotcar = seq->group == "RobotCar";
   d.sensor = robotcar ? "cts350x" : "cir204h";
   d.range_res_m = robotcar ? core::cts350x().range_res_m : core::cir204h().range_res_m;
   d.map = map_json;
   d.data_dir = fs::absolute(release_root).lexically_normal().string();
   d.gt_file = seq->gt;
-  d.gt_format = "rall";
+  d.gt_format = GtFormat::kRall;
   d.odom_file = seq->odom;
-  d.odom_format = "rall-rel";
+  d.odom_format = OdomFormat::kRallRel;
   d.radar_dir = radar_dir;
   // GT and odometry differ by a line or two: the common prefix (datasets/README.md).
   const std::size_t gt = read_pose2_file(release_root / seq->gt).size();

@@ -13,12 +13,7 @@ namespace {
 
 using base::Presence;
 
-const std::vector<std::string> kLayouts = {"robotcar", "mulran", "release"};
 const std::vector<std::string> kSensors = {"cts350x", "cir204h"};
-const std::vector<std::string> kGtFormats = {"rall", "robotcar-radar-odometry",
-                                             "mulran-global-pose"};
-const std::vector<std::string> kOdomFormats = {"", "rall-rel"};
-const std::vector<std::string> kSources = {"real", "simulated"};
 
 // A count or frame index: whole and not negative.
 void read_count(base::JsonObjectReader& r, const std::string& key, int& out, Presence presence) {
@@ -29,18 +24,18 @@ void read_count(base::JsonObjectReader& r, const std::string& key, int& out, Pre
 
 nlohmann::json to_json(const SequenceDescription& d) {
   nlohmann::json j = {{"name", d.name},
-                      {"layout", d.layout},
+                      {"layout", name_of(d.layout)},
                       {"sensor", d.sensor},
                       {"range_res_m", d.range_res_m},
                       {"azimuth_ccw", d.azimuth_ccw},
                       {"map", d.map},
                       {"gt_file", d.gt_file},
-                      {"gt_format", d.gt_format},
+                      {"gt_format", name_of(d.gt_format)},
                       {"odom_file", d.odom_file},
-                      {"odom_format", d.odom_format},
+                      {"odom_format", name_of(d.odom_format)},
                       {"first_frame", d.first_frame},
                       {"num_frames", d.num_frames},
-                      {"radar_source", d.radar_source},
+                      {"radar_source", name_of(d.radar_source)},
                       {"gt_to_map", {d.gt_to_map.x, d.gt_to_map.y, d.gt_to_map.theta}}};
   if (d.utm_origin_m) j["utm_origin_m"] = *d.utm_origin_m;
   if (d.sim_seed) j["sim_seed"] = *d.sim_seed;
@@ -61,21 +56,21 @@ SequenceDescription sequence_description_from_json(const nlohmann::json& j,
   constexpr Presence kRequired = Presence::kRequired;
   SequenceDescription d;
   r.read("name", d.name, kRequired);
-  r.read_choice("layout", d.layout, kLayouts, kRequired);
+  r.read_choice("layout", d.layout, sequence_layouts(), kRequired);
   r.read_choice("sensor", d.sensor, kSensors, kRequired);
   r.read("range_res_m", d.range_res_m, kRequired);
   if (!(d.range_res_m > 0.0)) r.fail("range_res_m", "must be > 0");
   r.read("azimuth_ccw", d.azimuth_ccw, kRequired);
   r.read("map", d.map, kRequired);
   r.read("gt_file", d.gt_file, kRequired);
-  r.read_choice("gt_format", d.gt_format, kGtFormats, kRequired);
+  r.read_choice("gt_format", d.gt_format, gt_formats(), kRequired);
   r.read("odom_file", d.odom_file);
-  r.read_choice("odom_format", d.odom_format, kOdomFormats);
-  if (d.odom_file.empty() != d.odom_format.empty())
+  r.read_choice("odom_format", d.odom_format, odom_formats());
+  if (d.odom_file.empty() != (d.odom_format == OdomFormat::kNone))
     r.fail("odom_format", "odom_file and odom_format go together");
   read_count(r, "first_frame", d.first_frame, kRequired);
   read_count(r, "num_frames", d.num_frames, kRequired);
-  r.read_choice("radar_source", d.radar_source, kSources, kRequired);
+  r.read_choice("radar_source", d.radar_source, radar_sources(), kRequired);
   std::vector<double> v;
   if (r.read_numbers("gt_to_map", 3, v)) d.gt_to_map = {v[0], v[1], v[2]};
   if (r.read_numbers("utm_origin_m", 2, v)) d.utm_origin_m = std::array<double, 2>{v[0], v[1]};
@@ -90,11 +85,11 @@ SequenceDescription sequence_description_from_json(const nlohmann::json& j,
   r.read("data_dir", d.data_dir);
   r.read("sim_vegetation", d.sim_vegetation);
   r.read("radar_dir", d.radar_dir);
-  if (!d.radar_dir.empty() && d.layout != "release")
+  if (!d.radar_dir.empty() && d.layout != SequenceLayout::kRelease)
     r.fail("radar_dir", "only the release layout has a folder of cartesian images");
-  if (d.radar_source == "simulated" && (!d.sim_seed || !d.sim_params))
+  if (d.radar_source == RadarSource::kSimulated && (!d.sim_seed || !d.sim_params))
     r.fail("radar_source", "simulated data must carry sim_seed and sim_params");
-  if (d.radar_source == "real" && (d.sim_seed || d.sim_params))
+  if (d.radar_source == RadarSource::kReal && (d.sim_seed || d.sim_params))
     r.fail("radar_source", "real data cannot carry sim_seed or sim_params");
   r.reject_unknown();
   return d;

@@ -43,8 +43,9 @@ int64_t last_azimuth_ns(int64_t first_ns, int azimuths) {
                            sweep_timing(azimuths));
 }
 
-fs::path scan_path(const fs::path& dir, const std::string& layout, int64_t first_ns, int azimuths) {
-  if (layout == "robotcar") return dir / "radar" / (std::to_string(first_ns / 1000) + ".png");
+fs::path scan_path(const fs::path& dir, SequenceLayout layout, int64_t first_ns, int azimuths) {
+  if (layout == SequenceLayout::kRobotCar)
+    return dir / "radar" / (std::to_string(first_ns / 1000) + ".png");
   return dir / "sensor_data/radar/polar" /
          (std::to_string(last_azimuth_ns(first_ns, azimuths)) + ".png");
 }
@@ -106,25 +107,25 @@ SequenceDescription describe(const SimulationRequest& r) {
   d.map = fs::absolute(r.map_json).lexically_normal().string();
   d.first_frame = 0;
   d.num_frames = r.end - r.first;
-  d.radar_source = "simulated";
+  d.radar_source = RadarSource::kSimulated;
   d.sim_seed = r.seed;
   d.sim_params = to_json(r.params);
   d.sim_route = "route.txt";
   if (!r.vegetation_png.empty())
     d.sim_vegetation = fs::absolute(r.vegetation_png).lexically_normal().string();
   d.sim_route_first = r.first;
-  if (r.layout == "robotcar") {
+  if (r.layout == SequenceLayout::kRobotCar) {
     d.gt_file = "gt/radar_odometry.csv";
-    d.gt_format = "robotcar-radar-odometry";
+    d.gt_format = GtFormat::kRobotCarRadarOdometry;
     d.gt_to_map = r.route[r.first];
   } else {
     d.gt_file = "global_pose.csv";
-    d.gt_format = "mulran-global-pose";
+    d.gt_format = GtFormat::kMulRanGlobalPose;
     d.utm_origin_m = std::array<double, 2>{kSimUtmEasting, kSimUtmNorthing};
   }
   if (!r.odometry.empty()) {
     d.odom_file = "odom.txt";
-    d.odom_format = "rall-rel";
+    d.odom_format = OdomFormat::kRallRel;
   }
   return d;
 }
@@ -144,12 +145,11 @@ cv::Mat load_vegetation_mask(const fs::path& png, const cv::Mat& map) {
 }
 
 core::PolarScan render_as_written(const sim::RadarSimulator& simulator, int route_frame,
-                                  const core::Pose2& pose, double period_s,
-                                  const std::string& layout) {
+                                  const core::Pose2& pose, double period_s, SequenceLayout layout) {
   const core::RadarSensor& sensor = simulator.sensor();
   const int64_t first_ns = first_azimuth_ns(route_frame, period_s);
   core::PolarScan scan = simulator.render(route_frame, pose, route_frame * period_s, first_ns);
-  if (layout == "mulran") {
+  if (layout == SequenceLayout::kMulRan) {
     scan.stamp_ns = last_azimuth_ns(first_ns, sensor.azimuths);
     scan.azimuth_stamps_ns.clear();
     scan.valid.clear();
@@ -160,8 +160,9 @@ core::PolarScan render_as_written(const sim::RadarSimulator& simulator, int rout
 }
 
 SimulationSummary write_simulated_sequence(const SimulationRequest& r, const fs::path& dir) {
-  if (r.layout != "robotcar" && r.layout != "mulran")
-    throw std::invalid_argument("unknown layout '" + r.layout + "' (expected robotcar or mulran)");
+  if (r.layout != SequenceLayout::kRobotCar && r.layout != SequenceLayout::kMulRan)
+    throw std::invalid_argument("cannot simulate the " + name_of(r.layout) +
+                                " layout (expected robotcar or mulran)");
   if (r.first < 0 || r.end <= r.first || r.end > static_cast<int>(r.route.size()))
     throw std::invalid_argument("frames " + std::to_string(r.first) + ":" + std::to_string(r.end) +
                                 " are not a non-empty span of the route's " +
@@ -170,7 +171,8 @@ SimulationSummary write_simulated_sequence(const SimulationRequest& r, const fs:
     throw std::invalid_argument("the odometry has " + std::to_string(r.odometry.size()) +
                                 " steps; frames up to " + std::to_string(r.end) + " need " +
                                 std::to_string(r.end - 1));
-  fs::create_directories(dir / (r.layout == "robotcar" ? "radar" : "sensor_data/radar/polar"));
+  fs::create_directories(
+      dir / (r.layout == SequenceLayout::kRobotCar ? "radar" : "sensor_data/radar/polar"));
 
   core::MapInfo info = core::read_map_json(r.map_json);
   const cv::Mat map = core::load_map_image(info);
@@ -189,7 +191,7 @@ SimulationSummary write_simulated_sequence(const SimulationRequest& r, const fs:
       if (!fs::exists(path)) {
         const core::PolarScan scan =
             render_as_written(simulator, f, r.route[f], r.params.frame_period_s, r.layout);
-        if (r.layout == "robotcar")
+        if (r.layout == SequenceLayout::kRobotCar)
           write_robotcar_scan(path, scan, r.sensor.encoder_size);
         else
           write_mulran_polar_png(path, scan);
@@ -214,7 +216,7 @@ SimulationSummary write_simulated_sequence(const SimulationRequest& r, const fs:
     write_odometry_steps_file(
         dir / "odom.txt",
         std::vector<core::Pose2>(r.odometry.begin() + r.first, r.odometry.begin() + r.end - 1));
-  if (r.layout == "robotcar")
+  if (r.layout == SequenceLayout::kRobotCar)
     write_robotcar_side_files(r, dir);
   else
     write_mulran_side_files(r, dir);

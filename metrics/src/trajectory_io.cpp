@@ -218,12 +218,18 @@ void write_covariances(const std::filesystem::path& path, const std::vector<Cov3
   base::write_text_atomically(path, out);
 }
 
-double seconds_per_stamp_unit(const std::string& unit) {
-  if (unit == "s") return 1.0;
-  if (unit == "ms") return 1e-3;
-  if (unit == "us") return 1e-6;
-  if (unit == "ns") return 1e-9;
-  throw std::invalid_argument("stamps unit '" + unit + "' (expected s, ms, us or ns)");
+double seconds_per(StampUnit unit) {
+  switch (unit) {
+    case StampUnit::kSeconds:
+      return 1.0;
+    case StampUnit::kMilliseconds:
+      return 1e-3;
+    case StampUnit::kMicroseconds:
+      return 1e-6;
+    case StampUnit::kNanoseconds:
+      return 1e-9;
+  }
+  return 1.0;
 }
 
 std::vector<double> read_stamps_file(const std::filesystem::path& path, double seconds_per_unit) {

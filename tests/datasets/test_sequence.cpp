@@ -29,7 +29,8 @@ datasets::SimulationRequest request(const test::SimFixture& f, const std::string
   for (std::size_t i = 1; i < f.route.size(); ++i)
     r.odometry.push_back(core::between(f.route[i - 1], f.route[i]));
   r.sensor = layout == "robotcar" ? core::cts350x() : core::cir204h();
-  r.layout = layout;
+  r.layout = layout == "robotcar" ? datasets::SequenceLayout::kRobotCar
+                                  : datasets::SequenceLayout::kMulRan;
   r.first = 2;
   r.end = 6;
   r.seed = 21;
@@ -58,8 +59,8 @@ TEST_P(SimulatedSequence, WrittenInTheRealLayoutAndReadBack) {
 
   const datasets::Sequence s = datasets::Sequence::open(root / "seq");
   ASSERT_EQ(s.size(), 4u);
-  EXPECT_EQ(s.description().radar_source, "simulated");
-  EXPECT_EQ(s.description().layout, layout);
+  EXPECT_EQ(s.description().radar_source, datasets::RadarSource::kSimulated);
+  EXPECT_EQ(datasets::name_of(s.description().layout), layout);
   EXPECT_EQ(s.description().sim_vegetation.empty(), layout != "robotcar");
   for (std::size_t i = 0; i < s.size(); ++i) {
     EXPECT_NEAR(s.frame(i).gt.x, f.route[2 + i].x, 1e-5) << i;
@@ -182,13 +183,13 @@ TEST(RealSequence, RobotCarSampleOpensThroughSequenceJson) {
   const fs::path dir = fs::temp_directory_path() / "rall_seq_real_robotcar";
   fs::remove_all(dir);
   const auto f = test::make_sim_fixture(dir / "world");
-  datasets::SequenceDescription d =
-      datasets::describe_real_sequence(sample, "robotcar", f.map_json.string(), "sample");
+  datasets::SequenceDescription d = datasets::describe_real_sequence(
+      sample, datasets::SequenceLayout::kRobotCar, f.map_json.string(), "sample");
   d.gt_to_map = {10.0, 5.0, 0.5};
   datasets::write_sequence_json(dir / "sequence.json", d);
   const datasets::Sequence s = datasets::Sequence::open(dir);
   ASSERT_EQ(s.size(), 11u);
-  EXPECT_EQ(s.description().radar_source, "real");
+  EXPECT_EQ(s.description().radar_source, datasets::RadarSource::kReal);
   // The frame's stamp is its sweep's middle: the scan's name (its first azimuth) + 125 ms.
   EXPECT_EQ(s.frame(0).stamp_ns, 1547131046353776LL * 1000 + 125'000'000);
   EXPECT_NEAR(s.frame(0).gt.x, 10.0, 1e-12);
@@ -244,7 +245,7 @@ TEST(SequenceJson, StrictAboutKeysAndSimulatedProvenance) {
   d.name = "x";
   d.map = "map.json";
   d.gt_file = "gt.txt";
-  d.gt_format = "rall";
+  d.gt_format = datasets::GtFormat::kRall;
   d.num_frames = 3;
   nlohmann::json j = datasets::to_json(d);
   EXPECT_NO_THROW(datasets::sequence_description_from_json(j, "t.json"));

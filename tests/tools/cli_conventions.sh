@@ -32,6 +32,8 @@ expect_rc 2 "unknown option" "$rall" evaluate --gt "$work/gt.txt" --est "$work/g
 expect_rc 2 "missing input file" "$rall" evaluate --gt "$work/missing.txt" --est "$work/gt.txt"
 expect_rc 2 "non-numeric option" "$rall" search --sequence "$work" --samples abc --out "$work/s.json"
 expect_rc 2 "option outside its set" "$rall" track --sequence "$work" --filter nope --out "$work/t"
+grep -q "'nope' is not one of kf|mcl|ro" "$work/err.txt" ||
+  { echo "FAIL: the error does not list the choices: $(cat "$work/err.txt")"; failures=$((failures + 1)); }
 expect_rc 2 "malformed trajectory line" "$rall" evaluate --format rall --gt "$work/gt.txt" --est "$work/bad.txt"
 grep -q "bad.txt" "$work/err.txt" || { echo "FAIL: the error does not name bad.txt"; failures=$((failures + 1)); }
 expect_rc 2 "unknown sequence name" "$rall" dataset build no-such-sequence --data "$work" --out "$work/ds"

@@ -8,6 +8,7 @@
 #include "rall/datasets/sweep_instant.hpp"
 #include "rall/metrics/alignment.hpp"
 #include "rall/metrics/rpe.hpp"
+#include "rall/metrics/trajectory_io.hpp"
 #include "rall/sim/sim_params.hpp"
 
 namespace rall::tools {
@@ -18,7 +19,7 @@ struct EvaluateArgs {
   metrics::Alignment rpg_align = metrics::Alignment::kSim3;  // whose scale RPG uses
   std::string plot_dir, map;          // --plot DIR, --map MAP.json (the plots' background)
   std::string gt_stamps, est_stamps;  // stamps for formats without them (first column per line)
-  std::string stamps_unit = "s";      // of the stamps files: s | ms | us | ns
+  metrics::StampUnit stamps_unit = metrics::StampUnit::kSeconds;  // of the stamps files
   // The sweep instant each side's stamps name (sweep_instant.hpp); moved to mid-sweep before
   // pairing. The project's own outputs and dataset pose files are at mid-sweep already.
   datasets::SweepStamp gt_stamps_at = datasets::SweepStamp::kMidSweep;
@@ -34,7 +35,8 @@ struct EvaluateArgs {
 int run_evaluate(const EvaluateArgs& args);
 
 struct ConvertArgs {
-  std::string in, from, to, out, stamps, stamps_unit = "s";
+  std::string in, from, to, out, stamps;
+  metrics::StampUnit stamps_unit = metrics::StampUnit::kSeconds;
   std::vector<double> start = {0.0, 0.0, 0.0};  // x y theta_deg: where rall-rel steps begin
 };
 int run_convert(const ConvertArgs& args);

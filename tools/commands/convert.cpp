@@ -29,8 +29,7 @@ int run_convert(const ConvertArgs& args) {
     trajectory = metrics::read_trajectory(args.in, from);
   }
   if (!args.stamps.empty())
-    metrics::attach_stamps(trajectory, args.stamps,
-                           metrics::seconds_per_stamp_unit(args.stamps_unit));
+    metrics::attach_stamps(trajectory, args.stamps, metrics::seconds_per(args.stamps_unit));
   if (to == TrajectoryFormat::kTum && trajectory.stamps_s.empty())
     throw std::invalid_argument(args.in + " has no stamps; TUM needs them (pass --stamps F)");
   metrics::write_trajectory(args.out, trajectory, to);

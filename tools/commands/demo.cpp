@@ -88,7 +88,7 @@ int run_demo(const DemoArgs& args) {
   request.route = world.gt;
   request.odometry = world.odometry;
   request.sensor = core::cts350x();
-  request.layout = "robotcar";
+  request.layout = datasets::SequenceLayout::kRobotCar;
   request.first = 0;
   request.end = static_cast<int>(world.gt.size());
   request.seed = args.seed;

@@ -100,7 +100,7 @@ int run_evaluate(const EvaluateArgs& args) {
       : est_relative ? metrics::integrate_odometry(gt_first, metrics::read_odometry_steps(args.est))
                      : metrics::read_trajectory(args.est, est_format);
 
-  const double scale = metrics::seconds_per_stamp_unit(args.stamps_unit);
+  const double scale = metrics::seconds_per(args.stamps_unit);
   if (!args.gt_stamps.empty()) metrics::attach_stamps(gt, args.gt_stamps, scale);
   if (!args.est_stamps.empty()) metrics::attach_stamps(est, args.est_stamps, scale);
   move_to_mid_sweep(gt, args.gt_stamps_at);

@@ -75,10 +75,11 @@ int run_odometry(const OdometryArgs& args) {
                           {"params", core::to_json(odometry.params())}};
     report["sequence"] = sequence.description().name;
     report["provenance"] = make_provenance({fs::path(args.sequence) / "sequence.json"},
-                                           sequence.description().radar_source);
+                                           datasets::name_of(sequence.description().radar_source));
     base::write_text_atomically(args.report, report.dump(2) + "\n");
     std::cout << "wrote " << args.report
-              << " (radar_source: " << sequence.description().radar_source << ")\n";
+              << " (radar_source: " << datasets::name_of(sequence.description().radar_source)
+              << ")\n";
   }
   return 0;
 }

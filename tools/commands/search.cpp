@@ -73,7 +73,7 @@ int run_search(const SearchArgs& args) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   nlohmann::json report = {
       {"sequence", inputs.sequence().description().name},
-      {"radar_source", inputs.sequence().description().radar_source},
+      {"radar_source", datasets::name_of(inputs.sequence().description().radar_source)},
       {"measurement", core::measurement_kind_name(args.measurement)},
       {"weights", args.weights},
       {"precision",
@@ -87,7 +87,8 @@ int run_search(const SearchArgs& args) {
       {"samples", samples}};
   std::vector<fs::path> hashed = {inputs.sequence().dir() / "sequence.json"};
   if (!args.weights.empty()) hashed.push_back(args.weights);
-  report["provenance"] = make_provenance(hashed, inputs.sequence().description().radar_source);
+  report["provenance"] =
+      make_provenance(hashed, datasets::name_of(inputs.sequence().description().radar_source));
   base::write_text_atomically(args.out, report.dump(2) + "\n");
   std::cout << "rall search: " << args.samples << " samples of " << report["sequence"]
             << ": mean abs error " << e.x_mean_abs_m << " m, " << e.y_mean_abs_m << " m, "

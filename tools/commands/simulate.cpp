@@ -29,8 +29,9 @@ core::RadarSensor sensor_by_name(const std::string& name) {
 
 int simulate(datasets::SimulationRequest request, const fs::path& out, bool quiet) {
   std::cout << "rall simulate: " << request.name << ", " << request.sensor.name << " in the "
-            << request.layout << " layout, frames " << request.first << ":" << request.end << " of "
-            << request.route.size() << ", seed " << request.seed << " -> " << out.string() << "\n";
+            << datasets::name_of(request.layout) << " layout, frames " << request.first << ":"
+            << request.end << " of " << request.route.size() << ", seed " << request.seed << " -> "
+            << out.string() << "\n";
   request.progress = core::progress_callback("simulate: frame", core::progress_mode(quiet));
   const auto summary = datasets::write_simulated_sequence(request, out);
   std::cout << "rendered " << summary.rendered << " frames, kept " << summary.kept
@@ -138,9 +139,9 @@ int run_dataset_info(const DatasetInfoArgs& args) {
                       {"length_m", s.length_m()},
                       {"duration_s", s.duration_s()},
                       {"sensor", d.sensor},
-                      {"layout", d.layout},
+                      {"layout", datasets::name_of(d.layout)},
                       {"map", s.map_json().string()},
-                      {"radar_source", d.radar_source},
+                      {"radar_source", datasets::name_of(d.radar_source)},
                       {"odometry_steps", s.odometry().size()},
                       {"radar_files_missing", missing}};
   if (args.json) {
@@ -148,16 +149,17 @@ int run_dataset_info(const DatasetInfoArgs& args) {
     return 0;
   }
   std::printf("%s: %zu frames, %.1f m in %.1f s, %s radar (%s layout), map %s\n", d.name.c_str(),
-              s.size(), s.length_m(), s.duration_s(), d.sensor.c_str(), d.layout.c_str(),
-              s.map_json().string().c_str());
-  std::printf("radar: %s%s; odometry: %zu steps\n", d.radar_source.c_str(),
-              d.radar_source == "simulated"
+              s.size(), s.length_m(), s.duration_s(), d.sensor.c_str(),
+              datasets::name_of(d.layout).c_str(), s.map_json().string().c_str());
+  const bool simulated = d.radar_source == datasets::RadarSource::kSimulated;
+  std::printf("radar: %s%s; odometry: %zu steps\n", datasets::name_of(d.radar_source).c_str(),
+              simulated
                   ? (" (seed " + std::to_string(*d.sim_seed) + ", not the dataset's radar)").c_str()
                   : "",
               s.odometry().size());
   if (missing > 0)
     std::printf("%zu radar files missing%s\n", missing,
-                d.radar_source == "simulated" ? " (rendered on demand when read)" : "");
+                simulated ? " (rendered on demand when read)" : "");
   return 0;
 }
 

@@ -5,10 +5,13 @@
 #include <string>
 #include <vector>
 
+#include "rall/datasets/sequence_kinds.hpp"
+
 namespace rall::tools {
 
 struct SimulateArgs {
-  std::string map, poses, odometry, sensor = "cts350x", frames, layout = "robotcar", out, params;
+  std::string map, poses, odometry, sensor = "cts350x", frames, out, params;
+  datasets::SequenceLayout layout = datasets::SequenceLayout::kRobotCar;
   std::string vegetation;
   std::string name;
   uint64_t seed = 1;
@@ -27,7 +30,8 @@ struct DatasetBuildArgs {
 int run_dataset_build(const DatasetBuildArgs& args);
 
 struct DatasetInitArgs {
-  std::string data, layout, map, name, out;
+  std::string data, map, name, out;
+  datasets::SequenceLayout layout = datasets::SequenceLayout::kRobotCar;
   std::vector<double> gt_to_map, utm_origin;
 };
 // Writes OUT/sequence.json (OUT defaults to DATA) describing a real download.

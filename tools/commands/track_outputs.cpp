@@ -122,18 +122,19 @@ void write_pictures(const fs::path& out, const SequenceInputs& inputs, const Tra
       inputs.map(), inputs.map_info(),
       {{"ground truth", record.gt, cv::Scalar(0, 170, 0)},
        {method.label, record.estimates, cv::Scalar(0, 0, 230)}},
-      name + ": " + method.label + " (" + inputs.sequence().description().radar_source + " radar)");
+      name + ": " + method.label + " (" +
+          datasets::name_of(inputs.sequence().description().radar_source) + " radar)");
   write_picture_png(out / "track.png", picture);
   MapTrack coloured{method.label + " (colour: translation error)", record.estimates,
                     cv::Scalar(0, 0, 230)};
   coloured.colour_values = errors.trans_m;
   coloured.colour_max = method.config.offset_range_m;  // the divergence bound
   coloured.colour_label = "translation error [m]";
-  const cv::Mat by_error =
-      draw_tracks_on_map(inputs.map(), inputs.map_info(),
-                         {{"ground truth", record.gt, cv::Scalar(150, 150, 150)}, coloured},
-                         name + ": " + method.label + ", error along the track (" +
-                             inputs.sequence().description().radar_source + " radar)");
+  const cv::Mat by_error = draw_tracks_on_map(
+      inputs.map(), inputs.map_info(),
+      {{"ground truth", record.gt, cv::Scalar(150, 150, 150)}, coloured},
+      name + ": " + method.label + ", error along the track (" +
+          datasets::name_of(inputs.sequence().description().radar_source) + " radar)");
   write_picture_png(out / "track_error.png", by_error);
   LineSeries trans{"translation error [m]", errors.distance_m, errors.trans_m, {200, 80, 0}};
   LineSeries rot{"heading error [deg]", errors.distance_m, errors.rot_deg, {0, 0, 220}};
@@ -168,7 +169,7 @@ nlohmann::json write_track_outputs(const fs::path& out, const SequenceInputs& in
       record.covariances, metrics::EvaluationOptions{});
   const nlohmann::json div = divergence(errors, method.config.offset_range_m, diverge_frames);
   report["sequence"] = d.name;
-  report["radar_source"] = d.radar_source;
+  report["radar_source"] = datasets::name_of(d.radar_source);
   report["method"] = {{"filter", method.filter},
                       {"measurement", method.measurement},
                       {"training", method.training.empty() ? nlohmann::json(nullptr)
@@ -192,7 +193,7 @@ nlohmann::json write_track_outputs(const fs::path& out, const SequenceInputs& in
   std::vector<fs::path> inputs_hashed = {inputs.sequence().dir() / "sequence.json",
                                          inputs.sequence().map_json()};
   if (!method.weights.empty()) inputs_hashed.push_back(method.weights);
-  report["provenance"] = make_provenance(inputs_hashed, d.radar_source);
+  report["provenance"] = make_provenance(inputs_hashed, datasets::name_of(d.radar_source));
   write_pictures(out, inputs, method, record, errors);
   base::write_text_atomically(out / "report.json", report.dump(2) + "\n");
   std::cout << "rall track: " << d.name << " frames " << first << ":" << end << ", " << method.label
@@ -201,7 +202,8 @@ nlohmann::json write_track_outputs(const fs::path& out, const SequenceInputs& in
             << (div["diverged"].get<bool>() ? " (DIVERGED)" : "") << ", "
             << report["timing_ms_per_frame"]["total"].get<double>() << " ms/frame ("
             << report["timing_ms_per_frame"]["wall"].get<double>() << " elapsed) -> "
-            << (out / "report.json").string() << " (radar_source: " << d.radar_source << ")\n";
+            << (out / "report.json").string()
+            << " (radar_source: " << datasets::name_of(d.radar_source) << ")\n";
   return report;
 }
 

@@ -41,9 +41,9 @@ core::training::TrainingData data_from(SequenceInputs& inputs, const TrainArgs& 
       throw std::invalid_argument("validation frame " + std::to_string(v) +
                                   " is also a training frame (" + args.train_frames + ")");
   data.description = inputs.sequence().description().name + " (" +
-                     inputs.sequence().description().radar_source + " radar), frames " +
-                     std::to_string(first) + ":" + std::to_string(end);
-  data.radar_source = inputs.sequence().description().radar_source;
+                     datasets::name_of(inputs.sequence().description().radar_source) +
+                     " radar), frames " + std::to_string(first) + ":" + std::to_string(end);
+  data.radar_source = datasets::name_of(inputs.sequence().description().radar_source);
   SequenceInputs* in = &inputs;
   data.gt = [in](int frame) { return in->gt().at(frame); };
   data.scan = [in](int frame) { return in->scan(frame); };

@@ -111,12 +111,13 @@ RealScanSet load_mulran_sample(const fs::path& data) {
 RealScanSet load_real_sequence(const fs::path& dir, int max_frames) {
   const datasets::Sequence sequence = datasets::Sequence::open(dir);
   const auto& d = sequence.description();
-  if (d.radar_source != "real")
-    base::throw_input_error((dir / "sequence.json").string(), 0,
-                            "radar_source is '" + d.radar_source + "', expected real");
+  if (d.radar_source != datasets::RadarSource::kReal)
+    base::throw_input_error(
+        (dir / "sequence.json").string(), 0,
+        "radar_source is '" + datasets::name_of(d.radar_source) + "', expected real");
   RealScanSet set;
   set.name = d.name;
-  set.dataset = d.layout == "mulran" ? "MulRan" : "RobotCar";
+  set.dataset = d.layout == datasets::SequenceLayout::kMulRan ? "MulRan" : "RobotCar";
   set.sensor = datasets::sensor_of(d);
   set.map_info = core::read_map_json(sequence.map_json());
   set.map = core::load_map_image(set.map_info);

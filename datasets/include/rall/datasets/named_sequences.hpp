@@ -7,15 +7,16 @@
 #include <vector>
 
 #include "rall/datasets/release_catalog.hpp"
+#include "rall/datasets/sequence_kinds.hpp"
 
 namespace rall::datasets {
 
 struct NamedSimSequence {
   std::string name;  // e.g. "oxford-sim-02"
   ReleaseSequence release;
-  std::string sensor;  // cts350x (RobotCar) | cir204h (MulRan)
-  std::string layout;  // robotcar | mulran
-  uint64_t seed;       // fixed per name, so every user renders the same benchmark
+  std::string sensor;     // cts350x (RobotCar) | cir204h (MulRan)
+  SequenceLayout layout;  // robotcar or mulran
+  uint64_t seed;          // fixed per name, so every user renders the same benchmark
 };
 
 const std::vector<NamedSimSequence>& named_sim_sequences();

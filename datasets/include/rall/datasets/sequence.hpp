@@ -33,6 +33,7 @@
 #include "rall/core/pose2.hpp"
 #include "rall/core/radar/polar_scan.hpp"
 #include "rall/datasets/polar_to_cartesian.hpp"
+#include "rall/datasets/sequence_kinds.hpp"
 #include "rall/sim/sim_params.hpp"
 
 namespace rall::sim {
@@ -44,16 +45,18 @@ namespace rall::datasets {
 
 struct SequenceDescription {
   std::string name;
-  std::string layout = "robotcar";
+  SequenceLayout layout = SequenceLayout::kRobotCar;
   std::string sensor = "cts350x";
   double range_res_m = 0.0432;
   bool azimuth_ccw = false;
   std::string map;
-  std::string gt_file, gt_format;
-  std::string odom_file, odom_format;
+  std::string gt_file;
+  GtFormat gt_format = GtFormat::kRall;
+  std::string odom_file;
+  OdomFormat odom_format = OdomFormat::kNone;
   int first_frame = 0;
   int num_frames = 0;
-  std::string radar_source = "real";
+  RadarSource radar_source = RadarSource::kReal;
   core::Pose2 gt_to_map;
   std::optional<std::array<double, 2>> utm_origin_m;
   std::optional<uint64_t> sim_seed;
@@ -77,7 +80,7 @@ SequenceDescription describe_release_sequence(const std::filesystem::path& relea
 // global_pose.csv, every scan listed), counting its frames. Throws base::InputError naming
 // what is missing.
 SequenceDescription describe_real_sequence(const std::filesystem::path& data_dir,
-                                           const std::string& layout, const std::string& map_json,
+                                           SequenceLayout layout, const std::string& map_json,
                                            const std::string& name);
 
 nlohmann::json to_json(const SequenceDescription& d);
@@ -122,7 +125,8 @@ class Sequence {
   // std::invalid_argument for real data.
   core::PolarScan scan_rendered_with(std::size_t i, const sim::RadarSimParams& params) const;
   bool is_simulated() const {
-    return description_.radar_source == "simulated" && description_.sim_params.has_value();
+    return description_.radar_source == RadarSource::kSimulated &&
+           description_.sim_params.has_value();
   }
   const sim::RadarSimParams& sim_params() const;
   // Frame i as a cartesian image: the release layout's own pre-rendered PNG (which must be

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "rall/core/pose2.hpp"
+#include "rall/datasets/sequence_kinds.hpp"
 #include "rall/sim/radar_simulator.hpp"
 #include "rall/sim/sim_params.hpp"
 
@@ -32,8 +33,7 @@ cv::Mat load_vegetation_mask(const std::filesystem::path& png, const cv::Mat& ma
 // Frame route_frame as the layout's reader returns it from the written file (a MulRan polar
 // PNG stores no azimuths or per-azimuth stamps, so those come back uniform and empty).
 core::PolarScan render_as_written(const sim::RadarSimulator& simulator, int route_frame,
-                                  const core::Pose2& pose, double period_s,
-                                  const std::string& layout);
+                                  const core::Pose2& pose, double period_s, SequenceLayout layout);
 
 struct SimulationRequest {
   std::string name;
@@ -45,8 +45,8 @@ struct SimulationRequest {
   std::vector<core::Pose2> route;     // its poses
   std::vector<core::Pose2> odometry;  // release steps along the route (may be empty)
   core::RadarSensor sensor;
-  std::string layout = "robotcar";  // robotcar | mulran
-  int first = 0, end = 0;           // route frames [first, end)
+  SequenceLayout layout = SequenceLayout::kRobotCar;  // robotcar or mulran
+  int first = 0, end = 0;                             // route frames [first, end)
   uint64_t seed = 1;
   sim::RadarSimParams params;
   int threads = 2;

@@ -32,8 +32,9 @@ Trajectory read_trajectory(const std::filesystem::path& path, TrajectoryFormat f
 std::vector<OdometryStep> read_odometry_steps(const std::filesystem::path& path);
 std::vector<Cov3> read_covariances(const std::filesystem::path& path);
 
-// Seconds per unit of a stamps file: s | ms | us | ns (throws std::invalid_argument otherwise).
-double seconds_per_stamp_unit(const std::string& unit);
+// The unit of a stamps file's numbers.
+enum class StampUnit { kSeconds, kMilliseconds, kMicroseconds, kNanoseconds };  // s ms us ns
+double seconds_per(StampUnit unit);
 // One stamp per non-empty, non-comment line: its first number times `seconds_per_unit` (a
 // RobotCar radar.timestamps file in us, a list of stamps, a TUM file). Errors name file and line.
 std::vector<double> read_stamps_file(const std::filesystem::path& path, double seconds_per_unit);

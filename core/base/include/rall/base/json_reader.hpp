@@ -9,6 +9,7 @@
 #include <functional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -43,6 +44,19 @@ class JsonObjectReader {
   bool read_choice(const std::string& key, std::string& out,
                    const std::vector<std::string>& allowed,
                    Presence presence = Presence::kOptional);
+  // The same, straight into an enum: `choices` pairs each allowed name with its value.
+  template <typename E>
+  bool read_choice(const std::string& key, E& out,
+                   const std::vector<std::pair<std::string, E>>& choices,
+                   Presence presence = Presence::kOptional) {
+    std::vector<std::string> allowed;
+    for (const auto& choice : choices) allowed.push_back(choice.first);
+    std::string name;
+    if (!read_choice(key, name, allowed, presence)) return false;
+    for (const auto& [text, value] : choices)
+      if (text == name) out = value;
+    return true;
+  }
   // An array of numbers of any length.
   bool read(const std::string& key, std::vector<double>& out,
             Presence presence = Presence::kOptional);
