@@ -54,10 +54,7 @@ std::vector<RegisteredCommand> register_evaluation_commands(CLI::App& app) {
   evaluate->add_option("--est-stamps", ev->est_stamps, "Stamps of the estimated poses")
       ->check(CLI::ExistingFile);
   add_choice(evaluate, "--stamps-unit", ev->stamps_unit, kStampUnits, "Unit of the stamps files");
-  const std::vector<std::pair<std::string, datasets::SweepStamp>> sweep_stamps = {
-      {"mid-sweep", datasets::SweepStamp::kMidSweep},
-      {"first-azimuth", datasets::SweepStamp::kFirstAzimuth},
-      {"last-azimuth", datasets::SweepStamp::kLastAzimuth}};
+  const auto& sweep_stamps = datasets::sweep_stamps();
   add_choice(evaluate, "--gt-stamps-at", ev->gt_stamps_at, sweep_stamps,
              "The sweep instant the GT's stamps name; moved to mid-sweep before pairing "
              "(first-azimuth: RobotCar scan names, last-azimuth: MulRan radar files)");

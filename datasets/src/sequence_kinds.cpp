@@ -1,16 +1,6 @@
 #include "rall/datasets/sequence_kinds.hpp"
 
 namespace rall::datasets {
-namespace {
-
-template <typename E>
-const std::string& lookup(const NamedChoices<E>& choices, E value) {
-  for (const auto& [name, v] : choices)
-    if (v == value) return name;
-  return choices.front().first;  // unreachable: every enumerator is listed
-}
-
-}  // namespace
 
 const NamedChoices<SequenceLayout>& sequence_layouts() {
   static const NamedChoices<SequenceLayout> choices = {{"robotcar", SequenceLayout::kRobotCar},
@@ -40,16 +30,16 @@ const NamedChoices<RadarSource>& radar_sources() {
 }
 
 const std::string& name_of(SequenceLayout layout) {
-  return lookup(sequence_layouts(), layout);
+  return name_in(sequence_layouts(), layout);
 }
 const std::string& name_of(GtFormat format) {
-  return lookup(gt_formats(), format);
+  return name_in(gt_formats(), format);
 }
 const std::string& name_of(OdomFormat format) {
-  return lookup(odom_formats(), format);
+  return name_in(odom_formats(), format);
 }
 const std::string& name_of(RadarSource source) {
-  return lookup(radar_sources(), source);
+  return name_in(radar_sources(), source);
 }
 
 }  // namespace rall::datasets

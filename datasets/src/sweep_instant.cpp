@@ -4,23 +4,22 @@
 
 namespace rall::datasets {
 
+const NamedChoices<SweepStamp>& sweep_stamps() {
+  static const NamedChoices<SweepStamp> choices = {{"mid-sweep", SweepStamp::kMidSweep},
+                                                   {"first-azimuth", SweepStamp::kFirstAzimuth},
+                                                   {"last-azimuth", SweepStamp::kLastAzimuth}};
+  return choices;
+}
+
 SweepStamp parse_sweep_stamp(const std::string& name) {
-  for (SweepStamp s : {SweepStamp::kMidSweep, SweepStamp::kFirstAzimuth, SweepStamp::kLastAzimuth})
-    if (name == sweep_stamp_name(s)) return s;
+  for (const auto& [text, value] : sweep_stamps())
+    if (text == name) return value;
   throw std::invalid_argument("unknown sweep stamp '" + name +
                               "' (expected mid-sweep, first-azimuth or last-azimuth)");
 }
 
-const char* sweep_stamp_name(SweepStamp stamp) {
-  switch (stamp) {
-    case SweepStamp::kMidSweep:
-      return "mid-sweep";
-    case SweepStamp::kFirstAzimuth:
-      return "first-azimuth";
-    case SweepStamp::kLastAzimuth:
-      return "last-azimuth";
-  }
-  return "?";
+const std::string& sweep_stamp_name(SweepStamp stamp) {
+  return name_in(sweep_stamps(), stamp);
 }
 
 int64_t mid_sweep_offset_ns(SweepStamp named, const SweepTiming& timing) {

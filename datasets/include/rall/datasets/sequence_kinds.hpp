@@ -33,6 +33,14 @@ enum class RadarSource {
 template <typename E>
 using NamedChoices = std::vector<std::pair<std::string, E>>;
 
+// The name `choices` give `value` (every enumerator is listed; the first name otherwise).
+template <typename E>
+const std::string& name_in(const NamedChoices<E>& choices, E value) {
+  for (const auto& [name, v] : choices)
+    if (v == value) return name;
+  return choices.front().first;
+}
+
 // Every value with its name, in declaration order (for the JSON reader and the CLI).
 const NamedChoices<SequenceLayout>& sequence_layouts();
 const NamedChoices<GtFormat>& gt_formats();

@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <string>
 
+#include "rall/datasets/sequence_kinds.hpp"
+
 namespace rall::datasets {
 
 // Which instant of a sweep a stamp names.
@@ -18,8 +20,10 @@ enum class SweepStamp {
   kLastAzimuth,   // "last-azimuth": MulRan ray files and polar images
 };
 
+// Every value with its name (for the CLI), in declaration order.
+const NamedChoices<SweepStamp>& sweep_stamps();
 SweepStamp parse_sweep_stamp(const std::string& name);  // throws std::invalid_argument
-const char* sweep_stamp_name(SweepStamp stamp);
+const std::string& sweep_stamp_name(SweepStamp stamp);
 
 struct SweepTiming {
   int64_t period_ns = 250'000'000;  // one revolution (both datasets' radars turn at 4 Hz)
