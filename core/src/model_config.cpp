@@ -8,6 +8,11 @@
 
 namespace rall::core {
 
+namespace {
+const base::NamedChoices<Sampling> kSamplings = {{"nearest", Sampling::kNearest},
+                                                 {"bilinear", Sampling::kBilinear}};
+}  // namespace
+
 std::string scan_filter_name(ScanFilter kind) {
   return kind == ScanFilter::kKStrongest ? "k_strongest" : "none";
 }
@@ -98,7 +103,7 @@ nlohmann::json to_json(const ModelConfig& c) {
           {"offset_range_deg", c.offset_range_deg},
           {"offset_steps", c.offset_steps},
           {"patch_grid", c.patch_grid},
-          {"sampling", c.sampling == Sampling::kNearest ? "nearest" : "bilinear"},
+          {"sampling", base::name_in(kSamplings, c.sampling)},
           {"use_mask_net", c.use_mask_net},
           {"use_patch_net", c.use_patch_net},
           {"patch_norm", c.patch_norm},
@@ -140,9 +145,7 @@ ModelConfig config_from_json(const nlohmann::json& j, const std::string& source)
   r.read("offset_range_deg", c.offset_range_deg);
   r.read("offset_steps", c.offset_steps);
   r.read("patch_grid", c.patch_grid);
-  std::string sampling;
-  if (r.read_choice("sampling", sampling, {"nearest", "bilinear"}))
-    c.sampling = sampling == "nearest" ? Sampling::kNearest : Sampling::kBilinear;
+  r.read_choice("sampling", c.sampling, kSamplings);
   r.read("use_mask_net", c.use_mask_net);
   r.read("use_patch_net", c.use_patch_net);
   r.read("patch_norm", c.patch_norm);

@@ -49,7 +49,7 @@ add_test(NAME real_radar_regression
                  ${RALL_SHARED_DATA_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/real_radar)
 set_tests_properties(real_radar_regression PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 
-# kill -9 during rall simulate and rall train, rerun: the uninterrupted run's bytes.
+# kill -9 during rall simulate, rall train and rall track, rerun: the uninterrupted run's bytes.
 add_test(NAME kill_resume
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh $<TARGET_FILE:rall>
                  ${CMAKE_BINARY_DIR}/kill_resume)

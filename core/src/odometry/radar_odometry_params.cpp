@@ -11,21 +11,11 @@ namespace {
 
 constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
 
-const char* metric_name(IcpMetric m) {
-  return m == IcpMetric::kPointToLine ? "point_to_line" : "point_to_point";
-}
-
-const char* kernel_name(RobustKernel k) {
-  switch (k) {
-    case RobustKernel::kNone:
-      return "none";
-    case RobustKernel::kHuber:
-      return "huber";
-    case RobustKernel::kCauchy:
-      return "cauchy";
-  }
-  return "none";
-}
+const base::NamedChoices<IcpMetric> kMetrics = {{"point_to_line", IcpMetric::kPointToLine},
+                                                {"point_to_point", IcpMetric::kPointToPoint}};
+const base::NamedChoices<RobustKernel> kKernels = {{"none", RobustKernel::kNone},
+                                                   {"huber", RobustKernel::kHuber},
+                                                   {"cauchy", RobustKernel::kCauchy}};
 
 // Angles are degrees in the file, radians in the struct.
 void read_deg(base::JsonObjectReader& r, const std::string& key, double& rad) {
@@ -44,8 +34,8 @@ nlohmann::json features_json(const RadarFeatureParams& f) {
 }
 
 nlohmann::json icp_json(const IcpParams& p) {
-  return {{"metric", metric_name(p.metric)},
-          {"kernel", kernel_name(p.kernel)},
+  return {{"metric", base::name_in(kMetrics, p.metric)},
+          {"kernel", base::name_in(kKernels, p.kernel)},
           {"kernel_scale_ratio", p.kernel_scale_ratio},
           {"max_correspondence_m", p.max_correspondence_m},
           {"max_iterations_per_stage", p.max_iterations_per_stage},
@@ -75,14 +65,8 @@ void read_features(const nlohmann::json& j, RadarFeatureParams& f, const std::st
 
 void read_icp(const nlohmann::json& j, IcpParams& p, const std::string& source) {
   base::JsonObjectReader r(j, source, "icp.");
-  std::string metric = metric_name(p.metric);
-  r.read_choice("metric", metric, {"point_to_line", "point_to_point"});
-  p.metric = metric == "point_to_line" ? IcpMetric::kPointToLine : IcpMetric::kPointToPoint;
-  std::string kernel = kernel_name(p.kernel);
-  r.read_choice("kernel", kernel, {"none", "huber", "cauchy"});
-  p.kernel = kernel == "huber"    ? RobustKernel::kHuber
-             : kernel == "cauchy" ? RobustKernel::kCauchy
-                                  : RobustKernel::kNone;
+  r.read_choice("metric", p.metric, kMetrics);
+  r.read_choice("kernel", p.kernel, kKernels);
   r.read("kernel_scale_ratio", p.kernel_scale_ratio);
   r.read("max_correspondence_m", p.max_correspondence_m);
   r.read("max_iterations_per_stage", p.max_iterations_per_stage);

@@ -13,6 +13,9 @@ namespace rall::sim {
 
 namespace {
 
+const base::NamedChoices<SpeckleKernel> kSpeckleKernels = {
+    {"vectorised", SpeckleKernel::kVectorised}, {"reference", SpeckleKernel::kReference}};
+
 struct Field {
   const char* key;
   double RadarSimParams::*member;
@@ -122,7 +125,7 @@ nlohmann::json to_json(const RadarSimParams& p) {
   for (const Field& f : fields()) j[f.key] = p.*f.member;
   j["subrays_per_azimuth"] = p.subrays_per_azimuth;
   j["saturation_level"] = p.saturation_level;
-  j["speckle_kernel"] = p.speckle_kernel == SpeckleKernel::kReference ? "reference" : "vectorised";
+  j["speckle_kernel"] = base::name_in(kSpeckleKernels, p.speckle_kernel);
   return j;
 }
 
@@ -132,10 +135,7 @@ RadarSimParams sim_params_from_json(const nlohmann::json& json, const std::strin
   for (const Field& f : fields()) r.read(f.key, p.*f.member);
   r.read("subrays_per_azimuth", p.subrays_per_azimuth);
   r.read("saturation_level", p.saturation_level);
-  std::string kernel;
-  if (r.read_choice("speckle_kernel", kernel, {"vectorised", "reference"}))
-    p.speckle_kernel =
-        kernel == "reference" ? SpeckleKernel::kReference : SpeckleKernel::kVectorised;
+  r.read_choice("speckle_kernel", p.speckle_kernel, kSpeckleKernels);
   r.reject_unknown();
   r.validated([&] { validate(p); });
   return p;

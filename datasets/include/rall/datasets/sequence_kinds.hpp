@@ -2,8 +2,8 @@
 // The choices a sequence.json makes, as enums: parsed once where the file (or a command line)
 // is read, named back only where a file or a report is written. The names are sequence.json's.
 #include <string>
-#include <utility>
-#include <vector>
+
+#include "rall/base/named_choices.hpp"
 
 namespace rall::datasets {
 
@@ -30,16 +30,8 @@ enum class RadarSource {
   kSimulated,  // "simulated": rendered by rall's simulator (sim_seed, sim_params)
 };
 
-template <typename E>
-using NamedChoices = std::vector<std::pair<std::string, E>>;
-
-// The name `choices` give `value` (every enumerator is listed; the first name otherwise).
-template <typename E>
-const std::string& name_in(const NamedChoices<E>& choices, E value) {
-  for (const auto& [name, v] : choices)
-    if (v == value) return name;
-  return choices.front().first;
-}
+using base::name_in;
+using base::NamedChoices;
 
 // Every value with its name, in declaration order (for the JSON reader and the CLI).
 const NamedChoices<SequenceLayout>& sequence_layouts();

@@ -14,6 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rall/base/named_choices.hpp"
+
 namespace rall::base {
 
 // Parses a whole file; InputError naming it when it cannot be opened or is not JSON.
@@ -46,8 +48,7 @@ class JsonObjectReader {
                    Presence presence = Presence::kOptional);
   // The same, straight into an enum: `choices` pairs each allowed name with its value.
   template <typename E>
-  bool read_choice(const std::string& key, E& out,
-                   const std::vector<std::pair<std::string, E>>& choices,
+  bool read_choice(const std::string& key, E& out, const NamedChoices<E>& choices,
                    Presence presence = Presence::kOptional) {
     std::vector<std::string> allowed;
     for (const auto& choice : choices) allowed.push_back(choice.first);
