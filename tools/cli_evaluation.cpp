@@ -6,14 +6,6 @@
 
 namespace rall::tools {
 
-namespace {
-const std::vector<std::pair<std::string, metrics::StampUnit>> kStampUnits = {
-    {"s", metrics::StampUnit::kSeconds},
-    {"ms", metrics::StampUnit::kMilliseconds},
-    {"us", metrics::StampUnit::kMicroseconds},
-    {"ns", metrics::StampUnit::kNanoseconds}};
-}  // namespace
-
 std::vector<RegisteredCommand> register_evaluation_commands(CLI::App& app) {
   auto ev = std::make_shared<EvaluateArgs>();
   auto* evaluate = app.add_subcommand("evaluate", "Evaluate an estimated trajectory against GT");
@@ -33,12 +25,7 @@ std::vector<RegisteredCommand> register_evaluation_commands(CLI::App& app) {
       ->expected(3);
   evaluate->add_option("--cov", ev->cov, "Per-frame covariances (9 numbers per line)")
       ->check(CLI::ExistingFile);
-  const std::vector<std::pair<std::string, metrics::Alignment>> alignments = {
-      {"none", metrics::Alignment::kNone},
-      {"first", metrics::Alignment::kFirst},
-      {"se2", metrics::Alignment::kSe2},
-      {"se3", metrics::Alignment::kSe3},
-      {"sim3", metrics::Alignment::kSim3}};
+  const auto& alignments = metrics::alignments();
   add_choice(evaluate, "--align", ev->align, alignments, "ATE alignment");
   add_choice(evaluate, "--rpg-align", ev->rpg_align, alignments, "Alignment whose scale RPG uses");
   evaluate->add_option("--lengths", ev->lengths, "KITTI segment lengths in metres")->delimiter(',');
@@ -53,7 +40,8 @@ std::vector<RegisteredCommand> register_evaluation_commands(CLI::App& app) {
       ->check(CLI::ExistingFile);
   evaluate->add_option("--est-stamps", ev->est_stamps, "Stamps of the estimated poses")
       ->check(CLI::ExistingFile);
-  add_choice(evaluate, "--stamps-unit", ev->stamps_unit, kStampUnits, "Unit of the stamps files");
+  add_choice(evaluate, "--stamps-unit", ev->stamps_unit, metrics::stamp_units(),
+             "Unit of the stamps files");
   const auto& sweep_stamps = datasets::sweep_stamps();
   add_choice(evaluate, "--gt-stamps-at", ev->gt_stamps_at, sweep_stamps,
              "The sweep instant the GT's stamps name; moved to mid-sweep before pairing "
@@ -70,8 +58,7 @@ std::vector<RegisteredCommand> register_evaluation_commands(CLI::App& app) {
   evaluate->add_option("--rpe-delta", ev->rpe_delta, "RPE pair distance (in --rpe-unit)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  add_choice(evaluate, "--rpe-unit", ev->rpe_unit,
-             {{"frames", metrics::RpeUnit::kFrames}, {"m", metrics::RpeUnit::kMetres}},
+  add_choice(evaluate, "--rpe-unit", ev->rpe_unit, metrics::rpe_units(),
              "Unit of --rpe-delta: frames, or metres of GT path");
   evaluate->add_flag("--all-pairs", ev->rpe_all_pairs,
                      "RPE from every pose, not consecutive pairs (evo's --all_pairs)");
@@ -90,7 +77,8 @@ std::vector<RegisteredCommand> register_evaluation_commands(CLI::App& app) {
   convert->add_option("--out", cv->out, "Output file (written atomically)")->required();
   convert->add_option("--stamps", cv->stamps, "Stamps of the poses (first number per line)")
       ->check(CLI::ExistingFile);
-  add_choice(convert, "--stamps-unit", cv->stamps_unit, kStampUnits, "Unit of the stamps file");
+  add_choice(convert, "--stamps-unit", cv->stamps_unit, metrics::stamp_units(),
+             "Unit of the stamps file");
   convert
       ->add_option("--start", cv->start,
                    "X Y THETA_DEG where rall-rel steps (or robotcar-ro's first scan) begin")

@@ -61,6 +61,9 @@ void write_robotcar_side_files(const SimulationRequest& r, const fs::path& dir) 
       csv =
           "source_timestamp,destination_timestamp,x,y,z,roll,pitch,yaw,source_radar_timestamp,"
           "destination_radar_timestamp\n";
+  // The first two columns are the sweeps' middles, as in the dataset.
+  const int64_t half_us =
+      mid_sweep_offset_ns(SweepStamp::kFirstAzimuth, sweep_timing(r.sensor.azimuths)) / 1000;
   for (int f = r.first; f < r.end; ++f) {
     const int64_t us = first_azimuth_ns(f, r.params.frame_period_s) / 1000;
     stamps += std::to_string(us) + " 1\n";
@@ -68,9 +71,6 @@ void write_robotcar_side_files(const SimulationRequest& r, const fs::path& dir) 
     const int64_t prev_us = first_azimuth_ns(f - 1, r.params.frame_period_s) / 1000;
     // The later scan's pose in the earlier scan's frame, in the dataset's y-right frame.
     const core::Pose2 step = core::between(r.route[f - 1], r.route[f]);
-    // The first two columns are the sweeps' middles, as in the dataset.
-    const int64_t half_us =
-        mid_sweep_offset_ns(SweepStamp::kFirstAzimuth, sweep_timing(r.sensor.azimuths)) / 1000;
     csv += std::to_string(us + half_us) + "," + std::to_string(prev_us + half_us) + "," +
            format("%.9g,%.9g,0,0,0,%.9g,", step.x, -step.y, -step.theta) + std::to_string(us) +
            "," + std::to_string(prev_us) + "\n";

@@ -12,8 +12,7 @@ const NamedChoices<SweepStamp>& sweep_stamps() {
 }
 
 SweepStamp parse_sweep_stamp(const std::string& name) {
-  for (const auto& [text, value] : sweep_stamps())
-    if (text == name) return value;
+  if (const SweepStamp* stamp = base::value_in(sweep_stamps(), name)) return *stamp;
   throw std::invalid_argument("unknown sweep stamp '" + name +
                               "' (expected mid-sweep, first-azimuth or last-azimuth)");
 }

@@ -5,30 +5,23 @@
 
 namespace rall::metrics {
 
+const base::NamedChoices<Alignment>& alignments() {
+  static const base::NamedChoices<Alignment> choices = {{"none", Alignment::kNone},
+                                                        {"first", Alignment::kFirst},
+                                                        {"se2", Alignment::kSe2},
+                                                        {"se3", Alignment::kSe3},
+                                                        {"sim3", Alignment::kSim3}};
+  return choices;
+}
+
 Alignment parse_alignment(const std::string& name) {
-  if (name == "none") return Alignment::kNone;
-  if (name == "first") return Alignment::kFirst;
-  if (name == "se2") return Alignment::kSe2;
-  if (name == "se3") return Alignment::kSe3;
-  if (name == "sim3") return Alignment::kSim3;
+  if (const Alignment* alignment = base::value_in(alignments(), name)) return *alignment;
   throw std::invalid_argument("unknown alignment '" + name +
                               "' (expected none, first, se2, se3 or sim3)");
 }
 
 std::string alignment_name(Alignment alignment) {
-  switch (alignment) {
-    case Alignment::kNone:
-      return "none";
-    case Alignment::kFirst:
-      return "first";
-    case Alignment::kSe2:
-      return "se2";
-    case Alignment::kSe3:
-      return "se3";
-    case Alignment::kSim3:
-      return "sim3";
-  }
-  return "unknown";
+  return base::name_in(alignments(), alignment);
 }
 
 namespace {

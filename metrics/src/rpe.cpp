@@ -9,14 +9,20 @@
 
 namespace rall::metrics {
 
+const base::NamedChoices<RpeUnit>& rpe_units() {
+  static const base::NamedChoices<RpeUnit> choices = {{"frames", RpeUnit::kFrames},
+                                                      {"m", RpeUnit::kMetres}};
+  return choices;
+}
+
 RpeUnit parse_rpe_unit(const std::string& name) {
-  if (name == "frames" || name == "f") return RpeUnit::kFrames;
-  if (name == "m") return RpeUnit::kMetres;
+  if (name == "f") return RpeUnit::kFrames;  // evo's spelling
+  if (const RpeUnit* unit = base::value_in(rpe_units(), name)) return *unit;
   throw std::invalid_argument("RPE unit '" + name + "' (expected frames or m)");
 }
 
 std::string rpe_unit_name(RpeUnit unit) {
-  return unit == RpeUnit::kFrames ? "frames" : "m";
+  return base::name_in(rpe_units(), unit);
 }
 
 std::vector<std::pair<std::size_t, std::size_t>> rpe_pairs(const Trajectory& gt, std::size_t n,

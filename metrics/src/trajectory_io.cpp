@@ -218,6 +218,14 @@ void write_covariances(const std::filesystem::path& path, const std::vector<Cov3
   base::write_text_atomically(path, out);
 }
 
+const base::NamedChoices<StampUnit>& stamp_units() {
+  static const base::NamedChoices<StampUnit> choices = {{"s", StampUnit::kSeconds},
+                                                        {"ms", StampUnit::kMilliseconds},
+                                                        {"us", StampUnit::kMicroseconds},
+                                                        {"ns", StampUnit::kNanoseconds}};
+  return choices;
+}
+
 double seconds_per(StampUnit unit) {
   switch (unit) {
     case StampUnit::kSeconds:

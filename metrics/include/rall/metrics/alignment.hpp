@@ -7,12 +7,14 @@
 //   sim3   least-squares similarity (Umeyama with scale)
 #include <string>
 
+#include "rall/base/named_choices.hpp"
 #include "rall/metrics/trajectory.hpp"
 
 namespace rall::metrics {
 
 enum class Alignment { kNone, kFirst, kSe2, kSe3, kSim3 };
 
+const base::NamedChoices<Alignment>& alignments();   // every value with its name
 Alignment parse_alignment(const std::string& name);  // throws std::invalid_argument
 std::string alignment_name(Alignment alignment);
 

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "rall/base/named_choices.hpp"
 #include "rall/metrics/trajectory.hpp"
 
 namespace rall::metrics {
@@ -30,7 +31,9 @@ struct RpeResult {
   double rot_mean_deg = 0, rot_std_deg = 0, rot_rmse_deg = 0;
 };
 
-RpeUnit parse_rpe_unit(const std::string& name);  // frames | m; throws std::invalid_argument
+const base::NamedChoices<RpeUnit>& rpe_units();  // frames | m
+// frames (or evo's f) | m; throws std::invalid_argument.
+RpeUnit parse_rpe_unit(const std::string& name);
 std::string rpe_unit_name(RpeUnit unit);
 
 // The (i, j) index pairs over the first n poses of `gt`.

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "rall/base/named_choices.hpp"
 #include "rall/metrics/trajectory.hpp"
 
 namespace rall::metrics {
@@ -34,6 +35,7 @@ std::vector<Cov3> read_covariances(const std::filesystem::path& path);
 
 // The unit of a stamps file's numbers.
 enum class StampUnit { kSeconds, kMilliseconds, kMicroseconds, kNanoseconds };  // s ms us ns
+const base::NamedChoices<StampUnit>& stamp_units();                             // s | ms | us | ns
 double seconds_per(StampUnit unit);
 // One stamp per non-empty, non-comment line: its first number times `seconds_per_unit` (a
 // RobotCar radar.timestamps file in us, a list of stamps, a TUM file). Errors name file and line.

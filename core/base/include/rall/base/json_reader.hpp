@@ -54,8 +54,7 @@ class JsonObjectReader {
     for (const auto& choice : choices) allowed.push_back(choice.first);
     std::string name;
     if (!read_choice(key, name, allowed, presence)) return false;
-    for (const auto& [text, value] : choices)
-      if (text == name) out = value;
+    out = *value_in(choices, name);  // read_choice refused any other name
     return true;
   }
   // An array of numbers of any length.
