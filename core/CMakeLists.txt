@@ -19,10 +19,12 @@ add_library(rall_core STATIC
   src/inference_options.cpp
   src/odometry/radar_features.cpp
   src/odometry/icp.cpp
+  src/odometry/odometry_guards.cpp
   src/odometry/radar_odometry.cpp
   src/odometry/radar_odometry_params.cpp
   src/tracking/offset_volume.cpp
   src/tracking/track_checkpoint.cpp
+  src/tracking/scan_fault.cpp
   src/filter/particle_filter.cpp
 )
 target_include_directories(rall_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -57,6 +57,7 @@ add_executable(rall
   commands/train.cpp
   commands/track.cpp
   commands/track_outputs.cpp
+  commands/track_diagnostics.cpp
   commands/track_resume.cpp
   commands/search.cpp
   commands/check.cpp
@@ -72,6 +73,7 @@ add_executable(rall
   commands/map_build.cpp
   commands/world.cpp
   commands/sim_compare.cpp
+  commands/sim_clearance.cpp
   commands/table_real.cpp
   commands/simulate.cpp
   commands/frame_span.cpp

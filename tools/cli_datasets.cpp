@@ -36,6 +36,27 @@ std::vector<RegisteredCommand> register_dataset_commands(CLI::App& app) {
       ->check(CLI::ExistingFile);
   compare->add_option("--seed", compare_args->seed, "Simulator seed")->capture_default_str();
   out.push_back({compare, [compare_args] { return run_sim_compare(*compare_args); }});
+  auto clearance_args = std::make_shared<SimClearanceArgs>();
+  auto* clearance = sim->add_subcommand(
+      "clearance",
+      "How close a route drives to its map's structure, and what route_clearance_m frees");
+  clearance->add_option("--map", clearance_args->map, "map.json")
+      ->required()
+      ->check(CLI::ExistingFile);
+  clearance->add_option("--poses", clearance_args->poses, "Route: 'x y theta' per line (route.txt)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  clearance->add_option("--out", clearance_args->out, "Report JSON (default: printed)");
+  clearance
+      ->add_option("--radius-m", clearance_args->radius_m, "Profile cells within this of the route")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  clearance
+      ->add_option("--inside-m", clearance_args->inside_m,
+                   "A pose closer than this to structure sits inside it")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  out.push_back({clearance, [clearance_args] { return run_sim_clearance(*clearance_args); }});
 
   auto* map = app.add_subcommand("map", "Lidar maps");
   map->require_subcommand(1);

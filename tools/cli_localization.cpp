@@ -125,12 +125,18 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
       ->capture_default_str();
   track->add_flag("--quiet", tr->quiet, kQuietHelp);
   track->add_flag("--no-recovery", tr->no_recovery,
-                  "Kalman filter: never re-localize with the large-offset search");
-  track
-      ->add_option("--lost-std-fraction", tr->lost_std_fraction,
-                   "Also declare the filter lost when the measurement's translation std exceeds "
-                   "this fraction of a uniform volume's (1: only NIS)")
-      ->capture_default_str();
+                  "Never declare the track lost nor re-localize with the large-offset search");
+  track->add_option("--lost-std-fraction", tr->lost_std_fraction,
+                    "Declare the filter lost when the measurement's translation std stays above "
+                    "this fraction of a uniform volume's (1: never; default: the measurement's, "
+                    "net 0.85, mad 1)");
+  add_choice<core::ProcessNoise>(
+      track, "--process-noise", tr->process_noise,
+      {{"odometry", core::ProcessNoise::kOdometry}, {"fixed", core::ProcessNoise::kFixed}},
+      "odometry (each step's own covariance, --odom-sigma-* its floor) | fixed (--odom-sigma-*)");
+  track->add_option("--fault", tr->faults,
+                    "KIND:A:B, repeatable: over frames [A, B) the radar reads blank (all zero), "
+                    "noise (its bins shuffled) or drop (no sweep)");
   track->add_option("--kidnap-frame", tr->kidnap_frame,
                     "Jump the filter's state at this frame (a kidnapping experiment)");
   track->add_option("--kidnap", tr->kidnap, "The jump: DX DY DTHETA_DEG in the body frame")

@@ -2,6 +2,7 @@
 add_library(rall_sim STATIC
   radar/sim_params.cpp
   radar/sim_world.cpp
+  radar/route_corridor.cpp
   radar/radar_simulator.cpp
   radar/speckle_field.cpp
   world/world_generator.cpp

@@ -263,8 +263,8 @@ void Sequence::prepare_on_demand() const {
   auto od = std::make_unique<OnDemand>();
   od->info = core::read_map_json(map_json());
   od->map = core::load_map_image(od->info);
-  od->params = sim::sim_params_from_json(*description_.sim_params,
-                                         (dir_ / "sequence.json").string() + " sim_params");
+  od->params = sim::sim_params_as_written(*description_.sim_params,
+                                          (dir_ / "sequence.json").string() + " sim_params");
   od->route = read_pose2_file(resolve(dir_, description_.sim_route));
   const cv::Mat vegetation = load_vegetation_mask(
       description_.sim_vegetation.empty() ? fs::path() : resolve(dir_, description_.sim_vegetation),

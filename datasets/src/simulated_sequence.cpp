@@ -182,6 +182,7 @@ SimulationSummary write_simulated_sequence(const SimulationRequest& r, const fs:
 
   SimulationSummary summary;
   summary.dir = dir;
+  summary.route_cleared_cells = world.edits().route_cleared_cells;
   std::atomic<int> next{r.first}, done{0}, rendered{0};
   std::mutex progress_mutex;
   auto worker = [&] {

@@ -131,7 +131,7 @@ TEST(TrackSequence, RecordsEveryFrameAndRecoversFromTheKidnappingItIsAskedFor) {
   for (int k = 0; k < 24; ++k) EXPECT_EQ(r.gt[k].x, route(k + 2).x);
   for (int f = 2; f < 10; ++f) EXPECT_LT(distance(r.estimates[f - 2], route(f)), 1.0) << f;
   ASSERT_FALSE(r.recoveries.empty());
-  EXPECT_GE(r.recoveries.front(), 10);
+  EXPECT_GE(r.recoveries.front().frame, 10);
   EXPECT_LT(distance(r.estimates.back(), route(25)), 1.0);
 }
 
@@ -175,7 +175,7 @@ TEST(TrackSequence, OverlappedFramesGiveTheSequentialRecordBitForBit) {
     EXPECT_GT(b.timings[k].wall_ms, 0.0) << k;
   }
   EXPECT_EQ(a.nis, b.nis);
-  EXPECT_EQ(a.recoveries, b.recoveries);
+  EXPECT_TRUE(a.recoveries == b.recoveries);
   EXPECT_FALSE(b.recoveries.empty());
   EXPECT_EQ(frame_pipelining_from_name("overlap"), FramePipelining::kOverlapped);
   EXPECT_EQ(frame_pipelining_from_name("sequential"), FramePipelining::kSequential);

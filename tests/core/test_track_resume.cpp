@@ -32,7 +32,8 @@ void expect_same_record(const TrackRecord& a, const TrackRecord& b, const std::s
     EXPECT_EQ(a.gt[k].x, b.gt[k].x) << what << " frame " << k;
   }
   EXPECT_EQ(a.nis, b.nis) << what;
-  EXPECT_EQ(a.recoveries, b.recoveries) << what;
+  EXPECT_TRUE(a.recoveries == b.recoveries) << what;
+  EXPECT_TRUE(a.diagnostics == b.diagnostics) << what;
   EXPECT_EQ(a.timings.size(), b.timings.size()) << what;
 }
 
@@ -115,8 +116,16 @@ TEST(TrackCheckpointFile, RoundTripsAndNamesTheFileItCannotRead) {
   c.record.gt = c.record.estimates;
   c.record.covariances = {Eigen::Matrix3d::Identity() * 0.1 / 3.0, Eigen::Matrix3d::Identity()};
   c.record.timings.resize(2);
+  c.record.diagnostics.resize(2);
+  c.record.diagnostics[1].status = OdometryStatus::kImplausible;
+  c.record.diagnostics[1].process_sigma = {1.0, 1.0, 0.0873};
   c.record.nis = {0.7};
-  c.record.recoveries = {2};
+  RecoveryEvent e;
+  e.declared_frame = 1;
+  e.frame = 2;
+  e.trigger = static_cast<int>(LostTrigger::kFlatMeasurement);
+  e.after = {1.5, 2.25, -0.1};
+  c.record.recoveries = {e};
   c.tracker = {{"any", "state"}};
   c.run = {{"frames", {1, 9}}};
   write_track_checkpoint(dir / "c.cbor", c);
@@ -125,6 +134,8 @@ TEST(TrackCheckpointFile, RoundTripsAndNamesTheFileItCannotRead) {
   EXPECT_EQ(back.record.covariances[0], c.record.covariances[0]);  // all 64 bits
   EXPECT_EQ(back.record.estimates[1].y, 2.25);
   EXPECT_EQ(back.run, c.run);
+  EXPECT_TRUE(back.record.recoveries == c.record.recoveries);
+  EXPECT_TRUE(back.record.diagnostics == c.record.diagnostics);
   EXPECT_TRUE(back.odometry.is_null());
 
   std::ofstream(dir / "bad.cbor") << "not cbor";

@@ -14,7 +14,8 @@ target_include_directories(test_datasets_radar PRIVATE ${LIBDEFLATE_INCLUDE_DIR}
 
 rall_add_test(test_datasets_lidar_map test_lidar_map_builder.cpp test_lidar_inputs.cpp LIBS rall_datasets)
 rall_add_test(test_datasets_world test_world_generator.cpp LIBS rall_datasets)
-rall_add_test(test_datasets_simulator test_radar_simulator.cpp LIBS rall_datasets)
+rall_add_test(test_datasets_simulator test_radar_simulator.cpp test_route_corridor.cpp
+              LIBS rall_datasets)
 rall_add_test(test_datasets_sequence test_sequence.cpp LIBS rall_datasets)
 rall_add_test(test_datasets_scan_filter test_scan_filter.cpp test_radar_realism_stats.cpp
               LIBS rall_datasets)

@@ -36,6 +36,14 @@ add_test(NAME localization_cli
                  ${CMAKE_BINARY_DIR}/localization_cli)
 set_tests_properties(localization_cli PROPERTIES TIMEOUT 900)
 
+# rall track --fault blank|noise|drop and --kidnap-frame with the committed quick model: the
+# track comes back within 1 m within 30 frames; malformed fault specs exit 2.
+add_test(NAME track_faults
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/track_faults.sh $<TARGET_FILE:rall>
+                 ${CMAKE_BINARY_DIR}/track_faults
+                 ${PROJECT_SOURCE_DIR}/results/models/quick-l12-l3/model.safetensors)
+set_tests_properties(track_faults PROPERTIES TIMEOUT 900)
+
 # rall train on the real RobotCar sample (a sequence from rall dataset init): the real path of
 # training keeps working.
 add_test(NAME train_real_sample

@@ -103,6 +103,14 @@ sim::RadarSimParams load_sim_params(const std::string& path);
 // Exit 3 (a check failed) when a threshold is missed.
 int run_sim_compare(const SimCompareArgs& args);
 
+struct SimClearanceArgs {
+  std::string map, poses, out;  // out "": print the report
+  double radius_m = 3.0;        // cells farther from the route than this are not profiled
+  double inside_m = 1.0;  // a pose this close to structure sits inside it (the car's half width)
+};
+// How close a route drives to its map's occupied cells (commands/sim_clearance.cpp).
+int run_sim_clearance(const SimClearanceArgs& args);
+
 struct TableRealArgs {
   std::string data, out = "results";
   std::vector<std::string> weights, sequences;

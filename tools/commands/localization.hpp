@@ -35,7 +35,10 @@ struct TrackArgs {
   double diverge_frames = 20;  // consecutive frames beyond the offset range that mean divergence
   bool quiet = false;
   bool no_recovery = false;
-  double lost_std_fraction = 1.0;  // see core/tracking/pose_tracker.hpp
+  // < 0: the measurement kind's (core::default_lost_std_fraction); see pose_tracker.hpp
+  double lost_std_fraction = -1.0;
+  core::ProcessNoise process_noise = core::ProcessNoise::kOdometry;
+  std::vector<std::string> faults;  // KIND:A:B (core/tracking/scan_fault.hpp)
   int kidnap_frame = -1;  // at this frame the state jumps by `kidnap` (m, m, deg, body frame)
   std::vector<double> kidnap = {15.0, 0.0, 10.0};
   int checkpoint_every = 50;  // frames between OUT/track_checkpoint.cbor writes (0: none)

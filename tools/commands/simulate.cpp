@@ -27,7 +27,8 @@ core::RadarSensor sensor_by_name(const std::string& name) {
   throw std::invalid_argument("unknown sensor '" + name + "' (expected cts350x or cir204h)");
 }
 
-int simulate(datasets::SimulationRequest request, const fs::path& out, bool quiet) {
+datasets::SimulationSummary simulate(datasets::SimulationRequest request, const fs::path& out,
+                                     bool quiet) {
   std::cout << "rall simulate: " << request.name << ", " << request.sensor.name << " in the "
             << datasets::name_of(request.layout) << " layout, frames " << request.first << ":"
             << request.end << " of " << request.route.size() << ", seed " << request.seed << " -> "
@@ -35,8 +36,10 @@ int simulate(datasets::SimulationRequest request, const fs::path& out, bool quie
   request.progress = core::progress_callback("simulate: frame", core::progress_mode(quiet));
   const auto summary = datasets::write_simulated_sequence(request, out);
   std::cout << "rendered " << summary.rendered << " frames, kept " << summary.kept
-            << " already written; " << (out / "sequence.json").string() << "\n";
-  return 0;
+            << " already written; " << summary.route_cleared_cells << " map cells cleared within "
+            << request.params.route_clearance_m << " m of the route; "
+            << (out / "sequence.json").string() << "\n";
+  return summary;
 }
 
 }  // namespace
@@ -58,7 +61,8 @@ int run_simulate(const SimulateArgs& args) {
   r.params = load_sim_params(args.params);
   r.threads = args.threads;
   r.render_frames = !args.describe_only;
-  return simulate(r, args.out, args.quiet);
+  simulate(r, args.out, args.quiet);
+  return 0;
 }
 
 int run_dataset_build(const DatasetBuildArgs& args) {
@@ -97,16 +101,18 @@ int run_dataset_build(const DatasetBuildArgs& args) {
   std::cout << "rall dataset build: " << named->name << " from " << named->release.name
             << (named->release.training_only ? " (training only)" : "") << ", about "
             << static_cast<int>((r.end - r.first) * mb_per_frame) << " MB of radar PNGs\n";
-  const int rc = simulate(r, args.out, args.quiet);
+  const datasets::SimulationSummary summary = simulate(r, args.out, args.quiet);
   // The proof for `rall reproduce plan` that this build finished, with what it read.
   std::vector<fs::path> inputs = {r.route_file, release / named->release.odom, info.image};
   if (!args.params.empty()) inputs.emplace_back(args.params);
   const nlohmann::json report = {{"sequence", named->name},
                                  {"frames", {r.first, r.end}},
                                  {"rendered", r.render_frames},
+                                 {"route_clearance_m", r.params.route_clearance_m},
+                                 {"route_cleared_cells", summary.route_cleared_cells},
                                  {"provenance", make_provenance(inputs, "simulated")}};
   base::write_text_atomically(fs::path(args.out) / "build_report.json", report.dump(2) + "\n");
-  return rc;
+  return 0;
 }
 
 int run_dataset_init(const DatasetInitArgs& args) {

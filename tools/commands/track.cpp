@@ -71,7 +71,9 @@ class SequenceTrackingSource : public core::TrackingSource {
 // Not in it: --pipeline (the same record either way), --label and --diverge-frames (the report
 // only), --quiet, --checkpoint-every and --resume.
 nlohmann::json run_fingerprint(const TrackArgs& args, const SequenceInputs& inputs, int first,
-                               int end) {
+                               int end, const core::TrackSequenceOptions& options) {
+  nlohmann::json faults = nlohmann::json::array();
+  for (const core::ScanFault& f : options.faults) faults.push_back(core::to_string(f));
   return {{"sequence_json_sha256", sha256_file(inputs.sequence().dir() / "sequence.json")},
           {"map_json_sha256", sha256_file(inputs.sequence().map_json())},
           {"weights_sha256", args.weights.empty() ? "" : sha256_file(args.weights)},
@@ -86,7 +88,9 @@ nlohmann::json run_fingerprint(const TrackArgs& args, const SequenceInputs& inpu
           {"seed", args.seed},
           {"odom_sigma", {args.odom_sigma_m, args.odom_sigma_deg}},
           {"recovery", !args.no_recovery},
-          {"lost_std_fraction", args.lost_std_fraction},
+          {"lost_std_fraction", options.tracker.lost_std_fraction},
+          {"process_noise", core::process_noise_name(options.tracker.process_noise)},
+          {"faults", faults},
           {"kidnap", {args.kidnap_frame, args.kidnap}}};
 }
 
@@ -120,10 +124,18 @@ nlohmann::json track_and_report(const TrackArgs& args) {
   options.tracker.particles.particles = args.particles;
   options.tracker.particles.seed = args.seed;
   options.tracker.recover = !args.no_recovery;
-  options.tracker.lost_std_fraction = args.lost_std_fraction;
+  options.tracker.lost_std_fraction = args.lost_std_fraction >= 0
+                                          ? args.lost_std_fraction
+                                          : core::default_lost_std_fraction(args.measurement);
+  options.tracker.process_noise = args.process_noise;
   options.kidnap_frame = args.kidnap_frame;
   options.kidnap = {args.kidnap[0], args.kidnap[1], args.kidnap[2] * M_PI / 180.0};
-  const TrackResume resume(args.out, args.resume, run_fingerprint(args, inputs, first, end));
+  for (const std::string& spec : args.faults)
+    options.faults.push_back(core::parse_scan_fault(spec));
+  core::check_faults(options.faults, first, end);
+  options.fault_seed = args.seed;
+  const TrackResume resume(args.out, args.resume,
+                           run_fingerprint(args, inputs, first, end, options));
   options.checkpoint_every = args.checkpoint_every;
   options.on_checkpoint = resume.writer();
   options.resume = resume.checkpoint();
@@ -148,7 +160,10 @@ nlohmann::json track_and_report(const TrackArgs& args) {
   method.odom_sigma_m = args.odom_sigma_m;
   method.odom_sigma_deg = args.odom_sigma_deg;
   method.weights = network ? args.weights : "";
-  method.recovery = options.tracker.recover && filter == core::TrackingFilter::kKalman;
+  method.recovery = options.tracker.recover && measuring;
+  method.lost_std_fraction = options.tracker.lost_std_fraction;
+  method.process_noise = core::process_noise_name(options.tracker.process_noise);
+  method.faults = options.faults;
   const nlohmann::json report =
       write_track_outputs(args.out, inputs, method, record, first, end, args.diverge_frames);
   resume.finished();

@@ -5,12 +5,15 @@
 #include <iostream>
 #include <sstream>
 
+#include <opencv2/imgproc.hpp>
+#include "commands/track_diagnostics.hpp"
 #include "rall/base/atomic_write.hpp"
 #include "rall/datasets/pose_file.hpp"
 #include "rall/metrics/report.hpp"
 #include "rall/metrics/stats.hpp"
 #include "rall/metrics/trajectory_io.hpp"
 #include "rall/tools/line_plot.hpp"
+
 #include "rall/tools/map_overlay.hpp"
 #include "rall/tools/picture_file.hpp"
 #include "rall/tools/provenance.hpp"
@@ -115,15 +118,30 @@ void write_errors_csv(const fs::path& path, const core::TrackRecord& r, const Er
   base::write_text_atomically(path, s.str());
 }
 
+// Where the faults were and where recoveries ran, at the GT poses of those frames.
+std::vector<MapMarkers> event_markers(const TrackMethod& method, const core::TrackRecord& record,
+                                      int first) {
+  MapMarkers faults{"fault (blank, noise or drop)", {}, cv::Scalar(0, 140, 255), 4, cv::FILLED};
+  for (std::size_t i = 0; i < record.gt.size(); ++i)
+    if (core::fault_at(method.faults, first + static_cast<int>(i)))
+      faults.at.push_back(record.gt[i]);
+  MapMarkers recoveries{"recovery (large-offset search)", {}, cv::Scalar(200, 0, 200), 10, 2};
+  for (const core::RecoveryEvent& e : record.recoveries)
+    recoveries.at.push_back(record.gt.at(static_cast<std::size_t>(e.frame - first)));
+  return {faults, recoveries};
+}
+
 void write_pictures(const fs::path& out, const SequenceInputs& inputs, const TrackMethod& method,
-                    const core::TrackRecord& record, const ErrorsAlong& errors) {
+                    const core::TrackRecord& record, const ErrorsAlong& errors, int first) {
   const std::string name = inputs.sequence().description().name;
+  const std::vector<MapMarkers> markers = event_markers(method, record, first);
   const cv::Mat picture = draw_tracks_on_map(
       inputs.map(), inputs.map_info(),
       {{"ground truth", record.gt, cv::Scalar(0, 170, 0)},
        {method.label, record.estimates, cv::Scalar(0, 0, 230)}},
       name + ": " + method.label + " (" +
-          datasets::name_of(inputs.sequence().description().radar_source) + " radar)");
+          datasets::name_of(inputs.sequence().description().radar_source) + " radar)",
+      900, 30.0, markers);
   write_picture_png(out / "track.png", picture);
   MapTrack coloured{method.label + " (colour: translation error)", record.estimates,
                     cv::Scalar(0, 0, 230)};
@@ -134,7 +152,8 @@ void write_pictures(const fs::path& out, const SequenceInputs& inputs, const Tra
       inputs.map(), inputs.map_info(),
       {{"ground truth", record.gt, cv::Scalar(150, 150, 150)}, coloured},
       name + ": " + method.label + ", error along the track (" +
-          datasets::name_of(inputs.sequence().description().radar_source) + " radar)");
+          datasets::name_of(inputs.sequence().description().radar_source) + " radar)",
+      900, 30.0, markers);
   write_picture_png(out / "track_error.png", by_error);
   LineSeries trans{"translation error [m]", errors.distance_m, errors.trans_m, {200, 80, 0}};
   LineSeries rot{"heading error [deg]", errors.distance_m, errors.rot_deg, {0, 0, 220}};
@@ -160,6 +179,7 @@ nlohmann::json write_track_outputs(const fs::path& out, const SequenceInputs& in
   metrics::write_trajectory(out / "est.kitti", stamped, metrics::TrajectoryFormat::kKitti);
   metrics::write_covariances(out / "cov.txt", record.covariances);
   write_timings_csv(out / "timings.csv", record.timings, first);
+  write_odometry_csv(out / "odometry.csv", record, first);
   const ErrorsAlong errors = errors_along(record);
   write_errors_csv(out / "errors.csv", record, errors, first);
 
@@ -180,6 +200,8 @@ nlohmann::json write_track_outputs(const fs::path& out, const SequenceInputs& in
                       {"threads", method.threads},
                       {"pipeline", method.pipeline},
                       {"precision", method.precision},
+                      {"process_noise", method.process_noise},
+                      {"lost_std_fraction", method.lost_std_fraction},
                       {"odom_sigma_m", method.odom_sigma_m},
                       {"odom_sigma_deg", method.odom_sigma_deg},
                       {"weights", method.weights}};
@@ -189,12 +211,16 @@ nlohmann::json write_track_outputs(const fs::path& out, const SequenceInputs& in
   report["divergence"] = div;
   report["timing_ms_per_frame"] = timing_summary(record.timings);
   report["nis"] = nis_summary(record.nis);
-  report["recovery"] = {{"enabled", method.recovery}, {"frames", record.recoveries}};
+  if (report.contains("nees")) report["nees"].update(nees_tracked(record));
+  report["ate"].update(fractions_within(errors.trans_m));
+  report["odometry"] = odometry_summary(record);
+  report["recovery"] = recovery_summary(record, first, method.recovery);
+  report["faults"] = faults_summary(method.faults);
   std::vector<fs::path> inputs_hashed = {inputs.sequence().dir() / "sequence.json",
                                          inputs.sequence().map_json()};
   if (!method.weights.empty()) inputs_hashed.push_back(method.weights);
   report["provenance"] = make_provenance(inputs_hashed, datasets::name_of(d.radar_source));
-  write_pictures(out, inputs, method, record, errors);
+  write_pictures(out, inputs, method, record, errors, first);
   base::write_text_atomically(out / "report.json", report.dump(2) + "\n");
   std::cout << "rall track: " << d.name << " frames " << first << ":" << end << ", " << method.label
             << ": ATE RMSE " << report["ate"]["trans_rmse_m"].get<double>() << " m, "

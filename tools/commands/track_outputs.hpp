@@ -3,7 +3,8 @@
 // per frame), timings.csv, track.png (estimate and GT on the map), error.png (error along the
 // distance travelled), track_error.png (the estimate coloured by its error), errors.csv (per
 // frame: distance, errors, GT pose) and report.json (the metrics module's evaluation plus method,
-// timings, divergence, NIS and provenance).
+// timings, divergence, NIS and provenance), odometry.csv and the robustness blocks
+// (track_diagnostics.hpp).
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -24,7 +25,10 @@ struct TrackMethod {
   std::string pipeline;   // sequential | overlap
   std::string precision;  // of the network measurement (fp32 | bf16); "" without one
   bool recovery = false;
+  double lost_std_fraction = 1.0;
+  std::string process_noise;  // odometry | fixed
   double odom_sigma_m = 0, odom_sigma_deg = 0;
+  std::vector<core::ScanFault> faults;
 };
 
 // Writes every output and returns report.json's content.

@@ -148,7 +148,8 @@ bool ParticleFilter::update(const OffsetVolume& volume) {
   }
   normalize_weights();
   const double threshold = params_.resample_ess_fraction * static_cast<double>(particles_.size());
-  if (effective_sample_size() >= threshold) return false;
+  ess_before_resampling_ = effective_sample_size();
+  if (ess_before_resampling_ >= threshold) return false;
   resample_systematic();
   return true;
 }

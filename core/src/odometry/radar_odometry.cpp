@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "rall/base/named_choices.hpp"
 #include "rall/core/state_json.hpp"
 
 namespace rall::core {
@@ -84,6 +85,9 @@ struct RadarOdometry::State {
   Pose2 pose;
   Pose2 velocity;          // the last step
   bool predicted = false;  // whether velocity is an estimate to start from
+  // The last accepted step, the plausibility test's reference, and the steps rejected since.
+  std::optional<Pose2> accepted;
+  int rejected_run = 0;
   std::deque<Keyframe> keyframes;
   // The first sweep is stored before any motion is known; it is de-skewed with the first step.
   RadarFeatures first;
@@ -111,18 +115,24 @@ struct RadarOdometry::State {
   }
 };
 
+namespace {
+const base::NamedChoices<OdometryStatus> kStatusNames = {
+    {"first_frame", OdometryStatus::kFirstFrame},
+    {"ok", OdometryStatus::kOk},
+    {"not_converged", OdometryStatus::kNotConverged},
+    {"failed", OdometryStatus::kFailed},
+    {"degenerate", OdometryStatus::kDegenerate},
+    {"implausible", OdometryStatus::kImplausible},
+    {"no_scan", OdometryStatus::kNoScan}};
+}  // namespace
+
 const char* to_string(OdometryStatus status) {
-  switch (status) {
-    case OdometryStatus::kFirstFrame:
-      return "first_frame";
-    case OdometryStatus::kOk:
-      return "ok";
-    case OdometryStatus::kNotConverged:
-      return "not_converged";
-    case OdometryStatus::kFailed:
-      return "failed";
-  }
-  return "unknown";
+  return base::name_in(kStatusNames, status).c_str();
+}
+
+OdometryStatus odometry_status_from_name(const std::string& name) {
+  if (const OdometryStatus* s = base::value_in(kStatusNames, name)) return *s;
+  throw std::invalid_argument("unknown odometry status '" + name + "'");
 }
 
 RadarOdometry::RadarOdometry(RadarOdometryParams params)
@@ -157,7 +167,9 @@ nlohmann::json RadarOdometry::state() const {
           {"first_points", points_state(st.first.points)},
           {"first_sweep_fraction", st.first.sweep_fraction},
           {"first_peaks", st.first.peaks},
-          {"first_pending", st.first_pending}};
+          {"first_pending", st.first_pending},
+          {"accepted", st.accepted ? pose_state(*st.accepted) : nlohmann::json(nullptr)},
+          {"rejected_run", st.rejected_run}};
 }
 
 void RadarOdometry::restore(const nlohmann::json& j) {
@@ -176,6 +188,9 @@ void RadarOdometry::restore(const nlohmann::json& j) {
         numbers_from_state<float>(j.at("first_sweep_fraction"), what + " first_sweep_fraction");
     st->first.peaks = j.at("first_peaks").get<int>();
     st->first_pending = j.at("first_pending").get<bool>();
+    if (!j.at("accepted").is_null())
+      st->accepted = pose_from_state(j.at("accepted"), what + " accepted");
+    st->rejected_run = j.at("rejected_run").get<int>();
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(what + ": " + e.what());
   }
@@ -202,6 +217,44 @@ IcpResult RadarOdometry::best_start(const RadarFeatures& features, const std::ve
   return best;
 }
 
+void RadarOdometry::reject(OdometryStep& out, OdometryStatus status, const Pose2& prediction) {
+  State& st = *state_;
+  out.status = status;
+  out.step = prediction;
+  out.covariance = Eigen::Matrix3d::Zero();
+  out.covariance.diagonal() << std::pow(params_.fallback_sigma_xy_m, 2),
+      std::pow(params_.fallback_sigma_xy_m, 2), std::pow(params_.fallback_sigma_theta_rad, 2);
+  st.pose = compose(st.pose, out.step);
+  st.velocity = out.step;
+  st.predicted = false;
+  ++st.rejected_run;
+}
+
+void RadarOdometry::restart_if_left_behind(OdometryStep& out, const RadarFeatures& features,
+                                           const Pose2& prediction) {
+  State& st = *state_;
+  const OdometryGuardParams& g = params_.guards;
+  if (!g.enabled || g.restart_after_rejections == 0 ||
+      st.rejected_run < g.restart_after_rejections ||
+      out.near_return_fraction > g.informative_near_fraction)
+    return;
+  st.keyframes.clear();
+  st.first_pending = false;
+  st.add_keyframe(deskew(features, prediction, params_.motion_compensation),
+                  params_.local_map_keyframes);
+  out.keyframe = true;
+  out.restarted = true;
+}
+
+OdometryStep RadarOdometry::bridge() {
+  State& st = *state_;
+  if (st.frames == 0) throw std::logic_error("RadarOdometry::bridge: no sweep yet");
+  ++st.frames;
+  OdometryStep out;
+  reject(out, OdometryStatus::kNoScan, params_.constant_velocity ? st.velocity : Pose2{});
+  return out;
+}
+
 OdometryStep RadarOdometry::process(const PolarScan& sweep) {
   const auto start = Clock::now();
   State& st = *state_;
@@ -216,6 +269,7 @@ OdometryStep RadarOdometry::process(const PolarScan& sweep) {
     return out;
   };
 
+  out.near_return_fraction = near_return_fraction(sweep, params_.guards.near_range_m);
   if (++st.frames == 1) {
     st.add_keyframe(features.points, params_.local_map_keyframes);
     st.first = std::move(features);
@@ -225,6 +279,11 @@ OdometryStep RadarOdometry::process(const PolarScan& sweep) {
   }
 
   const Pose2 prediction = params_.constant_velocity ? st.velocity : Pose2{};
+  if (params_.guards.enabled &&
+      degenerate_scan(out.near_return_fraction, out.features, params_.guards)) {
+    reject(out, OdometryStatus::kDegenerate, prediction);
+    return finish();
+  }
   std::vector<Pose2> starts{prediction};
   if (!st.predicted || !params_.constant_velocity) {
     const int n = int(std::floor(params_.search_range_m / params_.search_spacing_m + 1e-9));
@@ -253,27 +312,40 @@ OdometryStep RadarOdometry::process(const PolarScan& sweep) {
   out.correspondences = icp.correspondences;
   out.inliers = icp.inliers;
 
-  if (icp.degenerate) {
-    out.status = OdometryStatus::kFailed;
-    out.step = prediction;
-    out.covariance.diagonal() << std::pow(params_.fallback_sigma_xy_m, 2),
-        std::pow(params_.fallback_sigma_xy_m, 2), std::pow(params_.fallback_sigma_theta_rad, 2);
-  } else {
-    out.status = icp.converged ? OdometryStatus::kOk : OdometryStatus::kNotConverged;
-    out.step = step;
-    out.covariance = to_step_covariance(icp.covariance, st.pose.theta);
+  const OdometryGuardParams& guards = params_.guards;
+  const Eigen::Matrix3d step_covariance = to_step_covariance(icp.covariance, st.pose.theta);
+  // The larger eigenvalue of the symmetric translation block.
+  const double a = step_covariance(0, 0), b = step_covariance(0, 1), c = step_covariance(1, 1);
+  const double step_sigma_m = std::sqrt(0.5 * (a + c) + std::hypot(0.5 * (a - c), b));
+  if (icp.degenerate || (guards.enabled && poor_match(icp.inliers, out.features, guards))) {
+    reject(out, OdometryStatus::kFailed, prediction);
+    restart_if_left_behind(out, features, prediction);
+    return finish();
   }
+  if (guards.enabled && step_sigma_m > guards.max_step_sigma_m) {
+    reject(out, OdometryStatus::kDegenerate, prediction);
+    return finish();
+  }
+  if (guards.enabled && st.accepted &&
+      implausible_step(step, *st.accepted, st.rejected_run + 1, guards)) {
+    reject(out, OdometryStatus::kImplausible, prediction);
+    restart_if_left_behind(out, features, prediction);
+    return finish();
+  }
+  out.status = icp.converged ? OdometryStatus::kOk : OdometryStatus::kNotConverged;
+  out.step = step;
+  out.covariance = step_covariance;
   st.pose = compose(st.pose, out.step);
   st.velocity = out.step;
-  st.predicted = out.status != OdometryStatus::kFailed;
+  st.predicted = true;
+  st.accepted = out.step;
+  st.rejected_run = 0;
 
-  if (out.status != OdometryStatus::kFailed) {
-    const Pose2 from_key = between(st.keyframes.back().pose, st.pose);
-    if (std::hypot(from_key.x, from_key.y) >= params_.keyframe_translation_m ||
-        std::abs(from_key.theta) >= params_.keyframe_rotation_rad) {
-      st.add_keyframe(source, params_.local_map_keyframes);
-      out.keyframe = true;
-    }
+  const Pose2 from_key = between(st.keyframes.back().pose, st.pose);
+  if (std::hypot(from_key.x, from_key.y) >= params_.keyframe_translation_m ||
+      std::abs(from_key.theta) >= params_.keyframe_rotation_rad) {
+    st.add_keyframe(source, params_.local_map_keyframes);
+    out.keyframe = true;
   }
   return finish();
 }

@@ -51,6 +51,36 @@ nlohmann::json icp_json(const IcpParams& p) {
           {"covariance_floor_theta_deg", p.covariance_floor_theta_rad * kDegPerRad}};
 }
 
+nlohmann::json guards_json(const OdometryGuardParams& g) {
+  return {{"enabled", g.enabled},
+          {"near_range_m", g.near_range_m},
+          {"max_near_fraction", g.max_near_fraction},
+          {"min_features", g.min_features},
+          {"max_step_sigma_m", g.max_step_sigma_m},
+          {"min_inlier_fraction", g.min_inlier_fraction},
+          {"informative_near_fraction", g.informative_near_fraction},
+          {"restart_after_rejections", g.restart_after_rejections},
+          {"max_forward_change_m", g.max_forward_change_m},
+          {"max_lateral_change_m", g.max_lateral_change_m},
+          {"max_yaw_change_deg", g.max_yaw_change_rad * kDegPerRad}};
+}
+
+void read_guards(const nlohmann::json& j, OdometryGuardParams& g, const std::string& source) {
+  base::JsonObjectReader r(j, source, "guards.");
+  r.read("enabled", g.enabled);
+  r.read("near_range_m", g.near_range_m);
+  r.read("max_near_fraction", g.max_near_fraction);
+  r.read("min_features", g.min_features);
+  r.read("max_step_sigma_m", g.max_step_sigma_m);
+  r.read("min_inlier_fraction", g.min_inlier_fraction);
+  r.read("informative_near_fraction", g.informative_near_fraction);
+  r.read("restart_after_rejections", g.restart_after_rejections);
+  r.read("max_forward_change_m", g.max_forward_change_m);
+  r.read("max_lateral_change_m", g.max_lateral_change_m);
+  read_deg(r, "max_yaw_change_deg", g.max_yaw_change_rad);
+  r.reject_unknown();
+}
+
 void read_features(const nlohmann::json& j, RadarFeatureParams& f, const std::string& source) {
   base::JsonObjectReader r(j, source, "features.");
   r.read("max_points_per_azimuth", f.max_points_per_azimuth);
@@ -88,6 +118,7 @@ void read_icp(const nlohmann::json& j, IcpParams& p, const std::string& source) 
 void validate(const RadarOdometryParams& p) {
   validate(p.features);
   validate(p.icp);
+  validate(p.guards);
   auto fail = [](const std::string& key, const std::string& what) {
     throw std::invalid_argument("odometry parameter '" + key + "': " + what);
   };
@@ -105,6 +136,7 @@ void validate(const RadarOdometryParams& p) {
 nlohmann::json to_json(const RadarOdometryParams& p) {
   return {{"features", features_json(p.features)},
           {"icp", icp_json(p.icp)},
+          {"guards", guards_json(p.guards)},
           {"local_map_keyframes", p.local_map_keyframes},
           {"keyframe_translation_m", p.keyframe_translation_m},
           {"keyframe_rotation_deg", p.keyframe_rotation_rad * kDegPerRad},
@@ -122,6 +154,7 @@ RadarOdometryParams radar_odometry_params_from_json(const nlohmann::json& j,
   base::JsonObjectReader r(j, source);
   if (const auto* f = r.child("features")) read_features(*f, p.features, source);
   if (const auto* i = r.child("icp")) read_icp(*i, p.icp, source);
+  if (const auto* g = r.child("guards")) read_guards(*g, p.guards, source);
   r.read("local_map_keyframes", p.local_map_keyframes);
   r.read("keyframe_translation_m", p.keyframe_translation_m);
   read_deg(r, "keyframe_rotation_deg", p.keyframe_rotation_rad);

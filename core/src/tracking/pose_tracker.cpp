@@ -1,5 +1,6 @@
 #include "rall/core/tracking/pose_tracker.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -32,6 +33,28 @@ TrackingFilter tracking_filter_from_name(const std::string& name) {
   throw std::invalid_argument("tracker filter must be kf, mcl or ro, got '" + name + "'");
 }
 
+double default_lost_std_fraction(MeasurementKind kind) {
+  return kind == MeasurementKind::kMad ? 1.0 : 0.85;
+}
+
+const char* process_noise_name(ProcessNoise noise) {
+  return noise == ProcessNoise::kFixed ? "fixed" : "odometry";
+}
+
+const char* lost_trigger_name(LostTrigger trigger) {
+  switch (trigger) {
+    case LostTrigger::kNis:
+      return "nis";
+    case LostTrigger::kFlatMeasurement:
+      return "flat_measurement";
+    case LostTrigger::kRejectedOdometry:
+      return "rejected_odometry";
+    case LostTrigger::kEssCollapse:
+      return "ess_collapse";
+  }
+  return "unknown";
+}
+
 std::string tracking_filter_name(TrackingFilter filter) {
   switch (filter) {
     case TrackingFilter::kKalman:
@@ -54,7 +77,8 @@ PoseTracker::PoseTracker(const PoseTrackerParams& params, MeasurementModel* mode
 void PoseTracker::initialize(const Pose2& pose) {
   kf_.initialize(pose, params_.initial_covariance);
   if (params_.filter == TrackingFilter::kParticle) pf_.initialize(pose, params_.initial_covariance);
-  lost_streak_ = 0;
+  nis_streak_ = flat_streak_ = rejected_streak_ = ess_streak_ = 0;
+  pending_.reset();
 }
 
 void PoseTracker::kidnap(const Pose2& pose) {
@@ -62,70 +86,130 @@ void PoseTracker::kidnap(const Pose2& pose) {
   if (params_.filter == TrackingFilter::kParticle) pf_.initialize(pose, params_.initial_covariance);
 }
 
-bool PoseTracker::lost(double nis, const OffsetMeasurement& m) const {
-  const ModelConfig& c = model_->config();
-  const double uniform_std = std::sqrt(uniform_grid_variance(c.offset_range_m, c.offset_steps));
-  const double measured_std = std::sqrt(0.5 * (m.variance.x() + m.variance.y()));
-  const bool uninformative =
-      params_.lost_std_fraction < 1.0 && measured_std > params_.lost_std_fraction * uniform_std;
-  return nis > params_.nis_bound || uninformative;
+Eigen::Matrix3d PoseTracker::process_noise(const OdometryInput& odometry) const {
+  if (params_.process_noise == ProcessNoise::kFixed || !odometry.covariance)
+    return params_.step_covariance;
+  Eigen::Matrix3d q = *odometry.covariance;
+  for (int k = 0; k < 3; ++k) q(k, k) = std::max(q(k, k), params_.step_covariance(k, k));
+  return q;
 }
 
-TrackerStep PoseTracker::process(const std::optional<Pose2>& odometry_step,
-                                 const std::function<cv::Mat()>& scan_image) {
+void PoseTracker::measure(const cv::Mat& scan, TrackerStep& out) {
+  const bool mcl = params_.filter == TrackingFilter::kParticle;
+  auto t0 = Clock::now();
+  const Pose2 prior = mcl ? pf_.reference_pose() : kf_.mean();
+  const cv::Mat map = crop_(prior);
+  out.inputs_ms += ms_since(t0);
+  t0 = Clock::now();
+  const OffsetMeasurement m = model_->measure(scan, map, prior);
+  out.measurement_ms = ms_since(t0);
+  t0 = Clock::now();
+  if (mcl) {
+    pf_.update(m.volume);
+    out.ess = pf_.ess_before_resampling();
+    const bool collapsed = *out.ess < params_.ess_collapse_fraction * pf_.particles().size();
+    ess_streak_ = collapsed ? ess_streak_ + 1 : 0;
+  } else {
+    kf_.update(m.mean, m.variance);
+    out.nis = kf_.last_nis();
+    nis_streak_ = *out.nis > params_.nis_bound ? nis_streak_ + 1 : 0;
+  }
+  out.filter_ms += ms_since(t0);
+  const ModelConfig& c = model_->config();
+  const double uniform_std = std::sqrt(uniform_grid_variance(c.offset_range_m, c.offset_steps));
+  out.measured_std_m = std::sqrt(0.5 * (m.variance.x() + m.variance.y()));
+  const bool flat = params_.lost_std_fraction < 1.0 &&
+                    *out.measured_std_m > params_.lost_std_fraction * uniform_std;
+  flat_streak_ = flat ? flat_streak_ + 1 : 0;
+}
+
+std::optional<LostTrigger> PoseTracker::lost_trigger() const {
+  const bool mcl = params_.filter == TrackingFilter::kParticle;
+  if (!mcl && nis_streak_ >= params_.recovery_frames) return LostTrigger::kNis;
+  if (flat_streak_ >= params_.flat_frames) return LostTrigger::kFlatMeasurement;
+  if (params_.rejected_odometry_frames > 0 && rejected_streak_ >= params_.rejected_odometry_frames)
+    return LostTrigger::kRejectedOdometry;
+  if (mcl && ess_streak_ >= params_.recovery_frames) return LostTrigger::kEssCollapse;
+  return std::nullopt;
+}
+
+void PoseTracker::recover(const cv::Mat& scan, TrackerStep& out) {
+  const bool mcl = params_.filter == TrackingFilter::kParticle;
+  const auto t0 = Clock::now();
+  RecoveryOutcome r;
+  r.trigger = *pending_;
+  r.frames_waited = waited_;
+  r.before = mcl ? pf_.mean() : kf_.mean();
+  const OffsetSearchResult found = search_offset(*model_, scan, crop_, r.before, params_.search);
+  Eigen::Matrix3d restart = found.variance.asDiagonal();
+  restart += params_.step_covariance;
+  if (mcl)
+    pf_.initialize(found.pose, restart);
+  else
+    kf_.initialize(found.pose, restart);
+  r.after = mcl ? pf_.mean() : kf_.mean();
+  r.subvolumes = found.subvolumes;
+  nis_streak_ = flat_streak_ = rejected_streak_ = ess_streak_ = 0;
+  pending_.reset();
+  waited_ = 0;
+  frames_since_recovery_ = 0;
+  out.recovery = r;
+  out.search_ms = ms_since(t0);
+}
+
+TrackerStep PoseTracker::process(const FrameInput& in, const std::function<cv::Mat()>& scan_image) {
   TrackerStep out;
   const bool mcl = params_.filter == TrackingFilter::kParticle;
   auto t0 = Clock::now();
-  if (odometry_step) {
+  if (in.odometry) {
+    const Eigen::Matrix3d q = process_noise(*in.odometry);
+    out.process_sigma = q.diagonal().cwiseSqrt();
     if (mcl)
-      pf_.predict(*odometry_step, params_.step_covariance);
+      pf_.predict(in.odometry->step, q);
     else
-      kf_.predict(*odometry_step, params_.step_covariance);
+      kf_.predict(in.odometry->step, q);
+    rejected_streak_ = in.odometry->rejected ? rejected_streak_ + 1 : 0;
   }
   out.filter_ms = ms_since(t0);
   if (params_.filter != TrackingFilter::kOdometryOnly) {
-    t0 = Clock::now();
-    const Pose2 prior = mcl ? pf_.reference_pose() : kf_.mean();
-    const cv::Mat scan = scan_image();
-    const cv::Mat map = crop_(prior);
-    out.inputs_ms = ms_since(t0);
-    t0 = Clock::now();
-    const OffsetMeasurement m = model_->measure(scan, map, prior);
-    out.measurement_ms = ms_since(t0);
-    t0 = Clock::now();
-    if (mcl) {
-      pf_.update(m.volume);
-    } else {
-      kf_.update(m.mean, m.variance);
-      out.nis = kf_.last_nis();
-      lost_streak_ = lost(*out.nis, m) ? lost_streak_ + 1 : 0;
-    }
-    out.filter_ms += ms_since(t0);
-    ++frames_since_recovery_;
-    if (!mcl && params_.recover && lost_streak_ >= params_.recovery_frames &&
-        frames_since_recovery_ > params_.recovery_cooldown_frames) {
+    cv::Mat scan;
+    if (in.scan_available) {
       t0 = Clock::now();
-      const OffsetSearchResult found =
-          search_offset(*model_, scan, crop_, kf_.mean(), params_.search);
-      Eigen::Matrix3d restart = found.variance.asDiagonal();
-      restart += params_.step_covariance;
-      kf_.initialize(found.pose, restart);
-      lost_streak_ = 0;
-      frames_since_recovery_ = 0;
-      out.recovered = true;
-      out.search_ms = ms_since(t0);
+      scan = scan_image();
+      out.inputs_ms = ms_since(t0);
+      measure(scan, out);
     }
+    ++frames_since_recovery_;
+    if (params_.recover && !pending_ && frames_since_recovery_ > params_.recovery_cooldown_frames) {
+      pending_ = lost_trigger();
+      waited_ = 0;
+      out.declared_lost = pending_;
+    }
+    if (pending_ && in.scan_available && in.scan_informative)
+      recover(scan, out);
+    else if (pending_)
+      ++waited_;
   }
   out.estimate = mcl ? pf_.mean() : kf_.mean();
   out.covariance = mcl ? pf_.covariance() : kf_.covariance();
   return out;
 }
 
+TrackerStep PoseTracker::process(const std::optional<Pose2>& odometry_step,
+                                 const std::function<cv::Mat()>& scan_image) {
+  FrameInput in;
+  if (odometry_step) in.odometry = OdometryInput{*odometry_step, std::nullopt, false};
+  return process(in, scan_image);
+}
+
 nlohmann::json PoseTracker::state() const {
-  nlohmann::json j = {{"filter", tracking_filter_name(params_.filter)},
-                      {"kalman", kf_.state()},
-                      {"lost_streak", lost_streak_},
-                      {"frames_since_recovery", frames_since_recovery_}};
+  nlohmann::json j = {
+      {"filter", tracking_filter_name(params_.filter)},
+      {"kalman", kf_.state()},
+      {"streaks", {nis_streak_, flat_streak_, rejected_streak_, ess_streak_}},
+      {"pending", pending_ ? nlohmann::json(static_cast<int>(*pending_)) : nlohmann::json(nullptr)},
+      {"waited", waited_},
+      {"frames_since_recovery", frames_since_recovery_}};
   if (params_.filter == TrackingFilter::kParticle) j["particles"] = pf_.state();
   return j;
 }
@@ -138,7 +222,20 @@ void PoseTracker::restore(const nlohmann::json& j) {
                                   tracking_filter_name(params_.filter));
     kf_.restore(j.at("kalman"));
     if (params_.filter == TrackingFilter::kParticle) pf_.restore(j.at("particles"));
-    lost_streak_ = j.at("lost_streak").get<int>();
+    const std::vector<int> streaks = j.at("streaks").get<std::vector<int>>();
+    if (streaks.size() != 4) throw std::invalid_argument("tracker state: streaks: expected 4");
+    nis_streak_ = streaks[0];
+    flat_streak_ = streaks[1];
+    rejected_streak_ = streaks[2];
+    ess_streak_ = streaks[3];
+    pending_.reset();
+    if (!j.at("pending").is_null()) {
+      const int p = j.at("pending").get<int>();
+      if (p < 0 || p > static_cast<int>(LostTrigger::kEssCollapse))
+        throw std::invalid_argument("tracker state: pending: unknown trigger");
+      pending_ = static_cast<LostTrigger>(p);
+    }
+    waited_ = j.at("waited").get<int>();
     frames_since_recovery_ = j.at("frames_since_recovery").get<int>();
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(std::string("tracker state: ") + e.what());

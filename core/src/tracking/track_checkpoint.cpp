@@ -31,6 +31,57 @@ FrameTiming timing_from_state(const nlohmann::json& j, const std::string& what) 
   return t;
 }
 
+nlohmann::json diagnostics_state(const FrameDiagnostics& d) {
+  return {d.status ? static_cast<int>(*d.status) : -1,
+          d.features,
+          d.inliers,
+          d.near_return_fraction,
+          d.scan_informative ? 1 : 0,
+          d.process_sigma.x(),
+          d.process_sigma.y(),
+          d.process_sigma.z(),
+          d.measured_std_m,
+          d.ess};
+}
+
+FrameDiagnostics diagnostics_from_state(const nlohmann::json& j, const std::string& what) {
+  const std::vector<double> v = numbers_from_state<double>(j, what);
+  if (v.size() != 10) throw std::invalid_argument(what + ": expected 10 numbers");
+  FrameDiagnostics d;
+  const int status = static_cast<int>(v[0]);
+  if (status < -1 || status >= kOdometryStatusCount)
+    throw std::invalid_argument(what + ": unknown odometry status");
+  if (status >= 0) d.status = static_cast<OdometryStatus>(status);
+  d.features = static_cast<int>(v[1]);
+  d.inliers = static_cast<int>(v[2]);
+  d.near_return_fraction = v[3];
+  d.scan_informative = v[4] != 0.0;
+  d.process_sigma = {v[5], v[6], v[7]};
+  d.measured_std_m = v[8];
+  d.ess = v[9];
+  return d;
+}
+
+nlohmann::json recovery_state(const RecoveryEvent& r) {
+  return {{"declared_frame", r.declared_frame},
+          {"frame", r.frame},
+          {"trigger", r.trigger},
+          {"before", pose_state(r.before)},
+          {"after", pose_state(r.after)},
+          {"subvolumes", r.subvolumes}};
+}
+
+RecoveryEvent recovery_from_state(const nlohmann::json& j, const std::string& what) {
+  RecoveryEvent r;
+  r.declared_frame = j.at("declared_frame").get<int>();
+  r.frame = j.at("frame").get<int>();
+  r.trigger = j.at("trigger").get<int>();
+  r.before = pose_from_state(j.at("before"), what + " before");
+  r.after = pose_from_state(j.at("after"), what + " after");
+  r.subvolumes = j.at("subvolumes").get<int>();
+  return r;
+}
+
 template <typename T, typename F>
 nlohmann::json array_of(const std::vector<T>& values, F state) {
   nlohmann::json j = nlohmann::json::array();
@@ -55,8 +106,9 @@ nlohmann::json to_json(const TrackCheckpoint& c) {
           {"gt", array_of(r.gt, pose_state)},
           {"covariances", array_of(r.covariances, matrix_state)},
           {"nis", r.nis},
-          {"recoveries", r.recoveries},
+          {"recoveries", array_of(r.recoveries, recovery_state)},
           {"timings", array_of(r.timings, timing_state)},
+          {"diagnostics", array_of(r.diagnostics, diagnostics_state)},
           {"tracker", c.tracker},
           {"odometry", c.odometry},
           {"run", c.run}};
@@ -71,8 +123,9 @@ TrackCheckpoint track_checkpoint_from_json(const nlohmann::json& j, const std::s
     r.gt = vector_of(j.at("gt"), source + " gt", pose_from_state);
     r.covariances = vector_of(j.at("covariances"), source + " covariances", matrix_from_state);
     r.nis = numbers_from_state<double>(j.at("nis"), source + " nis");
-    r.recoveries = numbers_from_state<int>(j.at("recoveries"), source + " recoveries");
+    r.recoveries = vector_of(j.at("recoveries"), source + " recoveries", recovery_from_state);
     r.timings = vector_of(j.at("timings"), source + " timings", timing_from_state);
+    r.diagnostics = vector_of(j.at("diagnostics"), source + " diagnostics", diagnostics_from_state);
     c.tracker = j.at("tracker");
     c.odometry = j.at("odometry");
     c.run = j.at("run");
@@ -80,9 +133,10 @@ TrackCheckpoint track_checkpoint_from_json(const nlohmann::json& j, const std::s
     throw std::invalid_argument(source + ": " + e.what());
   }
   const std::size_t n = c.record.estimates.size();
-  if (c.record.gt.size() != n || c.record.covariances.size() != n || c.record.timings.size() != n)
-    throw std::invalid_argument(source +
-                                ": estimates, gt, covariances and timings differ in length");
+  if (c.record.gt.size() != n || c.record.covariances.size() != n || c.record.timings.size() != n ||
+      c.record.diagnostics.size() != n)
+    throw std::invalid_argument(
+        source + ": estimates, gt, covariances, timings and diagnostics differ in length");
   return c;
 }
 

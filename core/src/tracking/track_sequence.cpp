@@ -6,6 +6,7 @@
 #include <future>
 #include <stdexcept>
 
+#include "rall/core/odometry/radar_features.hpp"
 #include "rall/core/odometry/radar_odometry.hpp"
 
 namespace rall::core {
@@ -22,7 +23,8 @@ double ms_since(Clock::time_point t0) {
 // scan image. Frames must be prepared in order (the odometry keeps the previous sweep).
 struct PreparedFrame {
   PolarScan polar;
-  std::optional<Pose2> step;
+  FrameInput input;
+  FrameDiagnostics diagnostics;
   cv::Mat scan_image;
   nlohmann::json odometry_state;  // after this frame, on checkpoint frames (ICP only)
   double io_ms = 0, odometry_ms = 0, scan_ms = 0;
@@ -31,6 +33,11 @@ struct PreparedFrame {
 bool is_checkpoint_frame(const TrackSequenceOptions& o, int i) {
   return o.checkpoint_every > 0 && o.on_checkpoint && i + 1 < o.end_frame &&
          (i - o.first_frame + 1) % o.checkpoint_every == 0;
+}
+
+bool informative(OdometryStatus s) {
+  return s == OdometryStatus::kOk || s == OdometryStatus::kNotConverged ||
+         s == OdometryStatus::kFirstFrame;
 }
 
 class FramePreparer {
@@ -44,20 +51,48 @@ class FramePreparer {
 
   PreparedFrame operator()(int i) {
     PreparedFrame f;
+    const ScanFault* fault = fault_at(options_.faults, i);
+    const bool dropped = fault && fault->kind == FaultKind::kDrop;
     auto t0 = Clock::now();
-    if (icp_ || measuring_) f.polar = source_.scan(i);
+    if (!dropped && (icp_ || measuring_)) {
+      f.polar = source_.scan(i);
+      if (fault) apply_fault(fault->kind, f.polar, options_.fault_seed, i);
+    }
     f.io_ms = ms_since(t0);
     t0 = Clock::now();
+    f.input.scan_available = !dropped;
+    FrameDiagnostics& d = f.diagnostics;
     if (icp_) {
-      const OdometryStep o = odometry_.process(f.polar);
-      if (i > first_) f.step = o.step;
+      const OdometryStep o = dropped ? odometry_.bridge() : odometry_.process(f.polar);
+      if (i > first_) f.input.odometry = OdometryInput{o.step, o.covariance, is_rejected(o.status)};
+      d.status = o.status;
+      d.features = o.features;
+      d.inliers = o.inliers;
+      d.near_return_fraction = o.near_return_fraction;
+      d.scan_informative =
+          !dropped && informative(o.status) &&
+          o.near_return_fraction <= odometry_.params().guards.informative_near_fraction;
       if (is_checkpoint_frame(options_, i)) f.odometry_state = odometry_.state();
-    } else if (i > first_) {
-      f.step = source_.recorded_step(i);
+    } else {
+      if (i > first_)
+        f.input.odometry = OdometryInput{source_.recorded_step(i), std::nullopt, false};
+      if (measuring_ && !dropped && !f.polar.intensities.empty()) {
+        // The odometry's scan tests, on a sweep it does not match (a source without polar
+        // sweeps, whose scan images come from elsewhere, is taken as informative).
+        const OdometryGuardParams& guards = odometry_.params().guards;
+        d.features = static_cast<int>(
+            extract_radar_features(f.polar, odometry_.params().features).points.size());
+        d.near_return_fraction = near_return_fraction(f.polar, guards.near_range_m);
+        d.scan_informative = !degenerate_scan(d.near_return_fraction, d.features, guards) &&
+                             d.near_return_fraction <= guards.informative_near_fraction;
+      } else {
+        d.scan_informative = !dropped;
+      }
     }
+    f.input.scan_informative = d.scan_informative;
     f.odometry_ms = ms_since(t0);
     t0 = Clock::now();
-    if (measuring_) f.scan_image = source_.model_scan(f.polar);
+    if (measuring_ && !dropped) f.scan_image = source_.model_scan(f.polar);
     f.scan_ms = ms_since(t0);
     return f;
   }
@@ -100,6 +135,7 @@ TrackRecord track_sequence(const TrackSequenceOptions& options, TrackingSource& 
                            MeasurementModel* model, Progress* progress) {
   const int first = options.first_frame, end = options.end_frame;
   const bool overlapped = options.pipelining == FramePipelining::kOverlapped;
+  check_faults(options.faults, first, end);
   FramePreparer prepare(options, source);
   PoseTracker tracker(options.tracker, model,
                       [&source](const Pose2& p) { return source.map_crop(p); });
@@ -136,7 +172,7 @@ TrackRecord track_sequence(const TrackSequenceOptions& options, TrackingSource& 
           record.estimates.empty() ? source.ground_truth(i) : record.estimates.back();
       tracker.kidnap(compose(from, options.kidnap));
     }
-    const TrackerStep r = tracker.process(frame.step, [&frame] { return frame.scan_image; });
+    const TrackerStep r = tracker.process(frame.input, [&frame] { return frame.scan_image; });
     timing.inputs_ms = frame.scan_ms + r.inputs_ms;
     timing.measurement_ms = r.measurement_ms;
     timing.filter_ms = r.filter_ms;
@@ -144,7 +180,21 @@ TrackRecord track_sequence(const TrackSequenceOptions& options, TrackingSource& 
     timing.wall_ms = ms_since(frame_start);
     frame_start = Clock::now();
     if (r.nis) record.nis.push_back(*r.nis);
-    if (r.recovered) record.recoveries.push_back(i);
+    if (r.recovery) {
+      RecoveryEvent e;
+      e.declared_frame = i - r.recovery->frames_waited;
+      e.frame = i;
+      e.trigger = static_cast<int>(r.recovery->trigger);
+      e.before = r.recovery->before;
+      e.after = r.recovery->after;
+      e.subvolumes = r.recovery->subvolumes;
+      record.recoveries.push_back(e);
+    }
+    FrameDiagnostics diagnostics = frame.diagnostics;
+    diagnostics.process_sigma = r.process_sigma;
+    if (r.measured_std_m) diagnostics.measured_std_m = *r.measured_std_m;
+    if (r.ess) diagnostics.ess = *r.ess;
+    record.diagnostics.push_back(diagnostics);
     record.estimates.push_back(r.estimate);
     record.covariances.push_back(r.covariance);
     record.gt.push_back(source.ground_truth(i));

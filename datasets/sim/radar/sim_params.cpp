@@ -71,6 +71,7 @@ const std::vector<Field>& fields() {
       {"car_speed_min_mps", &P::car_speed_min_mps},
       {"car_speed_max_mps", &P::car_speed_max_mps},
       {"lane_offset_m", &P::lane_offset_m},
+      {"route_clearance_m", &P::route_clearance_m},
       {"frame_period_s", &P::frame_period_s},
   };
   return table;
@@ -101,6 +102,7 @@ void validate(const RadarSimParams& p) {
   fraction("car_transmission", p.car_transmission);
   fraction("vegetation_fill", p.vegetation_fill);
   fraction("incidence_floor", p.incidence_floor);
+  if (p.route_clearance_m < 0.0) fail("route_clearance_m", "must be >= 0");
   if (p.facet_sigma_db < 0.0) fail("facet_sigma_db", "must be >= 0");
   if (p.incidence_exponent < 0.0) fail("incidence_exponent", "must be >= 0");
   fraction("interference_streak_prob", p.interference_streak_prob);
@@ -143,6 +145,12 @@ RadarSimParams sim_params_from_json(const nlohmann::json& json, const std::strin
 
 RadarSimParams load_sim_params(const std::filesystem::path& path) {
   return sim_params_from_json(base::read_json_file(path), path.string());
+}
+
+RadarSimParams sim_params_as_written(const nlohmann::json& json, const std::string& source) {
+  RadarSimParams p = sim_params_from_json(json, source);
+  if (json.is_object() && !json.contains("route_clearance_m")) p.route_clearance_m = 0.0;
+  return p;
 }
 
 RadarSimParams without_world_changes(RadarSimParams p) {

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "rall/base/random.hpp"
+#include "rall/sim/route_corridor.hpp"
 
 namespace rall::sim {
 
@@ -73,6 +74,7 @@ SimWorld::SimWorld(const cv::Mat& map, const core::MapInfo& info,
   materials_ = cv::Mat(map.size(), CV_8UC1, cv::Scalar(kFree));
   materials_.setTo(kStructure, map > 0);
   if (!vegetation.empty()) materials_.setTo(kVegetation, (map > 0) & (vegetation > 0));
+  clear_route_corridor(params.route_clearance_m);
   edit_world(params, seed);
   facet_seed_ = base::stream_seed(seed, kFacetStream, 0);
 
@@ -86,6 +88,17 @@ SimWorld::SimWorld(const cv::Mat& map, const core::MapInfo& info,
     traffic_.push_back(t);
   }
   edits_.moving_cars = cars;
+}
+
+// Before the edits, which keep their own distance from the route and whose random stream does
+// not depend on the materials.
+void SimWorld::clear_route_corridor(double clearance_m) {
+  visit_cells_near_route(materials_, info_, route_.poses(), clearance_m,
+                         [this](uint8_t& cell, double) {
+                           if (cell == kFree) return;
+                           cell = kFree;
+                           ++edits_.route_cleared_cells;
+                         });
 }
 
 void SimWorld::edit_world(const RadarSimParams& p, uint64_t seed) {

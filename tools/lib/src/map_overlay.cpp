@@ -45,7 +45,7 @@ void draw_colour_bar(cv::Mat& canvas, double max, const std::string& label) {
 
 cv::Mat draw_tracks_on_map(const cv::Mat& map, const core::MapInfo& info,
                            const std::vector<MapTrack>& tracks, const std::string& title,
-                           int size_px, double margin_m) {
+                           int size_px, double margin_m, const std::vector<MapMarkers>& markers) {
   double c0 = 1e300, c1 = -1e300, r0 = 1e300, r1 = -1e300;
   for (const MapTrack& t : tracks)
     for (const core::Pose2& p : t.poses) {
@@ -86,6 +86,16 @@ cv::Mat draw_tracks_on_map(const cv::Mat& map, const core::MapInfo& info,
     cv::line(canvas, {12, legend_y - 5}, {42, legend_y - 5}, coloured ? scale_colour(0.5) : t.bgr,
              3);
     cv::putText(canvas, t.label, {50, legend_y}, cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0}, 1,
+                cv::LINE_AA);
+    legend_y += 24;
+  }
+  for (const MapMarkers& m : markers) {
+    if (m.at.empty()) continue;
+    for (const core::Pose2& p : m.at)
+      cv::circle(canvas, to_canvas(p), m.radius_px, m.bgr, m.thickness, cv::LINE_AA);
+    cv::circle(canvas, {27, legend_y - 5}, 6, m.bgr, m.thickness < 0 ? m.thickness : 2,
+               cv::LINE_AA);
+    cv::putText(canvas, m.label, {50, legend_y}, cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 0, 0}, 1,
                 cv::LINE_AA);
     legend_y += 24;
   }

@@ -58,8 +58,9 @@ struct SimulationRequest {
 };
 
 struct SimulationSummary {
-  int rendered = 0;  // frames rendered now
-  int kept = 0;      // frames whose files were already there (a resumed run)
+  int rendered = 0;              // frames rendered now
+  int kept = 0;                  // frames whose files were already there (a resumed run)
+  long route_cleared_cells = 0;  // map cells the world frees around the route (route_clearance_m)
   std::filesystem::path dir;
 };
 

@@ -60,6 +60,8 @@ class ParticleFilter {
   Pose2 mean() const;                    // weighted; circular mean of theta
   Eigen::Matrix3d covariance() const;    // weighted, about mean(), theta residuals wrapped
   double effective_sample_size() const;  // 1 / sum w^2 over normalised weights
+  // The last update's, after weighting and before any resampling (a collapse shows there).
+  double ess_before_resampling() const { return ess_before_resampling_; }
 
   const std::vector<Pose2>& particles() const { return particles_; }
   const std::vector<double>& weights() const { return weights_; }
@@ -82,6 +84,7 @@ class ParticleFilter {
   std::optional<double> spare_normal_;
   std::vector<Pose2> particles_;
   std::vector<double> weights_;
+  double ess_before_resampling_ = 0.0;
 };
 
 }  // namespace rall::core

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rall/core/odometry/icp.hpp"
+#include "rall/core/odometry/odometry_guards.hpp"
 #include "rall/core/odometry/radar_features.hpp"
 #include "rall/core/pose2.hpp"
 
@@ -38,7 +39,8 @@ struct RadarOdometryParams {
   // a street's walls leave the forward motion weakly constrained from a single start.
   double search_range_m = 4.5;
   double search_spacing_m = 1.5;
-  // Returned as the covariance of a step whose ICP failed (the step is then the prediction).
+  OdometryGuardParams guards;
+  // Returned as the covariance of a rejected step (the step is then the prediction).
   double fallback_sigma_xy_m = 1.0;
   double fallback_sigma_theta_rad = 0.0873;  // 5 deg
 };
@@ -52,13 +54,25 @@ nlohmann::json to_json(const RadarOdometryParams& params);
 RadarOdometryParams radar_odometry_params_from_json(const nlohmann::json& j,
                                                     const std::string& source = "odometry");
 
+// The last four are rejected steps: the prediction (constant velocity) is returned with the
+// fallback covariance, the sweep never joins the local map and the next ICP starts afresh.
 enum class OdometryStatus {
   kFirstFrame,    // no step yet: the step is the identity
   kOk,            // ICP converged
   kNotConverged,  // ICP ran out of iterations; its estimate is returned
-  kFailed,        // too few correspondences or a degenerate problem: the prediction is returned
+  kFailed,        // ICP: too few correspondences or a singular problem
+  kDegenerate,    // the scan cannot carry a match (odometry_guards.hpp)
+  kImplausible,   // the step is beyond what the vehicle can do (odometry_guards.hpp)
+  kNoScan,        // no sweep this frame (bridge())
 };
 const char* to_string(OdometryStatus status);
+// Throws std::invalid_argument on an unknown name.
+OdometryStatus odometry_status_from_name(const std::string& name);
+inline bool is_rejected(OdometryStatus s) {
+  return s == OdometryStatus::kFailed || s == OdometryStatus::kDegenerate ||
+         s == OdometryStatus::kImplausible || s == OdometryStatus::kNoScan;
+}
+constexpr int kOdometryStatusCount = 7;
 
 struct OdometryStep {
   Pose2 step;                                            // frame i -> i + 1, in frame i
@@ -69,7 +83,9 @@ struct OdometryStep {
   int icp_iterations = 0;
   int correspondences = 0;
   int inliers = 0;
-  bool keyframe = false;  // this sweep joined the local map
+  double near_return_fraction = 0.0;  // of azimuths (odometry_guards.hpp)
+  bool keyframe = false;              // this sweep joined the local map
+  bool restarted = false;             // the local map was replaced by this sweep (guards)
   double features_ms = 0.0;
   double icp_ms = 0.0;  // map update, target build and ICP
   double total_ms = 0.0;
@@ -86,6 +102,9 @@ class RadarOdometry {
   // Consecutive sweeps of one sensor (the constant-velocity prediction and the de-skewing
   // assume no sweep is skipped).
   OdometryStep process(const PolarScan& sweep);
+  // A frame without a sweep: the prediction bridges it (kNoScan), and the next sweep is matched
+  // against the local map as it was. Throws std::logic_error before the first sweep.
+  OdometryStep bridge();
   // The latest sweep's pose in the first sweep's body frame.
   Pose2 pose() const;
   int frames() const;
@@ -99,6 +118,11 @@ class RadarOdometry {
 
  private:
   struct State;
+  void reject(OdometryStep& out, OdometryStatus status, const Pose2& prediction);
+  // After a failed or implausible match: restart the local map from this sweep when the run of
+  // rejections says the map has been left behind.
+  void restart_if_left_behind(OdometryStep& out, const RadarFeatures& features,
+                              const Pose2& prediction);
   IcpResult best_start(const RadarFeatures& features, const std::vector<Pose2>& starts,
                        std::vector<Eigen::Vector2d>& source);
   RadarOdometryParams params_;

@@ -3,14 +3,23 @@
 // pose, the update, and recovery. Filters: kf (the paper's Kalman filter), mcl (the particle
 // filter on the cost volume), ro (odometry alone; its covariance is the predicted one).
 //
-// Recovery (Kalman filter only): the tracker is declared lost when, for `recovery_frames`
-// consecutive updates, the NIS exceeds its chi-square bound (the measurement disagrees
-// with the prediction beyond what both covariances allow) or, when enabled, the measurement is
-// uninformative (its translation standard deviation above `lost_std_fraction` of a uniform
-// distribution's over the candidate grid: the map crop no longer contains what the radar sees,
-// which a NIS test alone misses because a flat measurement has a large covariance). It then
-// re-localizes with the large-offset search around the current estimate and restarts the filter
-// there.
+// Process noise: the odometry step's own covariance (ICP's, or its fallback for a rejected
+// step), never below the fixed step_covariance; odometry without a covariance (a recorded
+// file) gets step_covariance.
+//
+// Lost-track detection (kf and mcl): the tracker is declared lost when
+//   nis:               the NIS exceeds its chi-square bound for `recovery_frames` updates (kf);
+//   flat_measurement:  the measurement's translation σ stays above `lost_std_fraction` of a
+//                      uniform distribution's over the candidate grid for `flat_frames` frames
+//                      (the map crop no longer holds what the radar sees; a flat measurement has
+//                      a large covariance, so NIS alone misses it);
+//   rejected_odometry: `rejected_odometry_frames` odometry steps in a row were rejected (the
+//                      prediction is constant velocity and may have left the grid);
+//   ess_collapse:      the particles' effective sample size before resampling stays below
+//                      `ess_collapse_fraction` of their number for `recovery_frames` updates.
+// It then waits for an informative scan (one the odometry could match, or that passes the scan
+// tests), re-localizes with the large-offset search around the prediction, and restarts the
+// filter there (the Kalman filter re-initialised, the particles re-seeded).
 #include <functional>
 #include <memory>
 #include <optional>
@@ -37,29 +46,74 @@ enum class TrackingFilter {
 TrackingFilter tracking_filter_from_name(const std::string& name);
 std::string tracking_filter_name(TrackingFilter filter);
 
+enum class ProcessNoise {
+  kOdometry,  // "odometry": the step's own covariance, step_covariance as its floor
+  kFixed,     // "fixed": step_covariance on every step (before 2026-12-24)
+};
+const char* process_noise_name(ProcessNoise noise);
+
+enum class LostTrigger { kNis, kFlatMeasurement, kRejectedOdometry, kEssCollapse };
+const char* lost_trigger_name(LostTrigger trigger);
+
 struct PoseTrackerParams {
   TrackingFilter filter = TrackingFilter::kKalman;
   Eigen::Matrix3d step_covariance = Eigen::Vector3d(0.04, 0.04, 3e-4).asDiagonal();
   Eigen::Matrix3d initial_covariance = Eigen::Vector3d(1.0, 1.0, 3e-4).asDiagonal();
+  ProcessNoise process_noise = ProcessNoise::kOdometry;
   ParticleFilterParams particles;
   bool recover = true;
   int recovery_frames = 3;
-  // Frames after a recovery before the next may start: a weak model that is often
+  // Frames after a recovery before the next may be declared: a weak model that is often
   // uninformative would otherwise spend most frames searching.
-  int recovery_cooldown_frames = 20;
+  int recovery_cooldown_frames = 8;
   double nis_bound = 11.345;  // chi-square, 3 degrees of freedom, 99 %
-  // 1 or more disables the uninformative-measurement test (a bimodal volume's std can exceed a
-  // uniform one's, so the comparison alone would not). A model whose volumes are always broad (the
-  // MAD baseline's softmin) would trip it on every frame; enable it for sharp learned models.
+  // 1 or more disables the flat-measurement test (a bimodal volume's σ can exceed a uniform
+  // one's, so the comparison alone would not). The CLI picks it per measurement kind
+  // (tools/README.md, "Lost-track detection"): MAD's softmin volumes are always broad.
   double lost_std_fraction = 1.0;
-  OffsetSearchParams search;
+  int flat_frames = 3;
+  // Two seconds at 4 Hz: a shorter blind stretch the measurement bridges on its own (the
+  // prediction's σ grows by the fallback's 1 m a step, within the ±4 m grid).
+  int rejected_odometry_frames = 8;  // 0 disables
+  double ess_collapse_fraction = 0.02;
+  // Around the prediction; the heading range is wider than any heading error the odometry
+  // reaches in a blind stretch.
+  OffsetSearchParams search{18.0, 30.0};
+};
+
+// The flat-measurement threshold (lost_std_fraction) a measurement kind is tracked with; chosen
+// on the training drive's validation frames (tools/README.md, "Lost-track detection").
+double default_lost_std_fraction(MeasurementKind kind);
+
+// One frame's odometry step, from the previous frame, in its body frame.
+struct OdometryInput {
+  Pose2 step;
+  std::optional<Eigen::Matrix3d> covariance;  // none: a recorded step without one
+  bool rejected = false;  // the odometry rejected its own estimate (radar_odometry.hpp)
+};
+
+struct FrameInput {
+  std::optional<OdometryInput> odometry;  // none on the first frame
+  bool scan_available = true;             // false: no sweep this frame, so no measurement
+  bool scan_informative = true;           // whether a recovery may search with this scan
+};
+
+struct RecoveryOutcome {
+  LostTrigger trigger = LostTrigger::kNis;
+  int frames_waited = 0;  // from the frame it was declared lost to this one
+  Pose2 before, after;    // the estimate before the search and the restarted filter's
+  int subvolumes = 0;
 };
 
 struct TrackerStep {
   Pose2 estimate;
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  std::optional<double> nis;  // Kalman updates
-  bool recovered = false;     // the large-offset search ran this frame and restarted the filter
+  Eigen::Vector3d process_sigma = Eigen::Vector3d::Zero();  // √diag of the prediction's noise
+  std::optional<double> nis;                                // Kalman updates
+  std::optional<double> measured_std_m;                     // the measurement's translation σ
+  std::optional<double> ess;                                // particle updates, before resampling
+  std::optional<LostTrigger> declared_lost;                 // this frame
+  std::optional<RecoveryOutcome> recovery;  // the search ran this frame and restarted the filter
   double inputs_ms = 0, measurement_ms = 0, filter_ms = 0, search_ms = 0;
 };
 
@@ -73,27 +127,33 @@ class PoseTracker {
   // Moves the state to `pose` (a kidnapping, for tests and experiments), covariance kept.
   void kidnap(const Pose2& pose);
 
-  // odometry_step: from the previous frame (none on the first); scan_image: the model's scan
-  // input, made lazily (never for ro).
+  // scan_image: the model's scan input, made lazily (never for ro, nor without a scan).
+  TrackerStep process(const FrameInput& input, const std::function<cv::Mat()>& scan_image);
+  // A recorded step (none on the first frame) and an informative scan.
   TrackerStep process(const std::optional<Pose2>& odometry_step,
                       const std::function<cv::Mat()>& scan_image);
 
   const PoseTrackerParams& params() const { return params_; }
 
-  // The filters' state and the recovery counters, for checkpoints (bit-exact); restore throws
-  // std::invalid_argument on a malformed state.
+  // The filters' state and the lost-track counters, for checkpoints (bit-exact); restore
+  // throws std::invalid_argument on a malformed state.
   nlohmann::json state() const;
   void restore(const nlohmann::json& state);
 
  private:
-  bool lost(double nis, const OffsetMeasurement& m) const;
+  Eigen::Matrix3d process_noise(const OdometryInput& odometry) const;
+  void measure(const cv::Mat& scan, TrackerStep& out);
+  std::optional<LostTrigger> lost_trigger() const;
+  void recover(const cv::Mat& scan, TrackerStep& out);
 
   PoseTrackerParams params_;
   MeasurementModel* model_;
   MapCropFn crop_;
   KalmanTracker kf_;
   ParticleFilter pf_;
-  int lost_streak_ = 0;
+  int nis_streak_ = 0, flat_streak_ = 0, rejected_streak_ = 0, ess_streak_ = 0;
+  std::optional<LostTrigger> pending_;  // declared lost, waiting for an informative scan
+  int waited_ = 0;
   int frames_since_recovery_ = 1 << 30;
 };
 

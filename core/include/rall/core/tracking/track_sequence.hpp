@@ -17,6 +17,7 @@
 #include "rall/core/radar/polar_scan.hpp"
 #include "rall/core/tracking/measurement_model.hpp"
 #include "rall/core/tracking/pose_tracker.hpp"
+#include "rall/core/tracking/scan_fault.hpp"
 #include "rall/core/tracking/track_checkpoint.hpp"
 #include "rall/core/tracking/track_record.hpp"
 
@@ -63,6 +64,9 @@ struct TrackSequenceOptions {
   // At this frame the state jumps by `kidnap` in the last estimate's body frame (-1: never).
   int kidnap_frame = -1;
   Pose2 kidnap;
+  // Sensor faults over frames of the run (scan_fault.hpp); noise draws from fault_seed.
+  std::vector<ScanFault> faults;
+  uint64_t fault_seed = 1;
   // Every `checkpoint_every` frames (0: never) the loop hands its whole state to
   // `on_checkpoint`; given `resume`, it continues from such a state instead of first_frame and
   // returns the record of a run that was never interrupted, bit for bit (timings aside).
@@ -71,7 +75,8 @@ struct TrackSequenceOptions {
   const TrackCheckpoint* resume = nullptr;
 };
 
-// `model` may be null for the odometry-only filter; `progress` may be null. With kOverlapped,
+// `model` may be null for the odometry-only filter; `progress` may be null. Throws
+// std::invalid_argument on faults outside the run (check_faults). With kOverlapped,
 // source.scan, recorded_step and model_scan run on a second thread, one call at a time, while
 // ground_truth and map_crop run on the caller's; an exception from either thread is rethrown.
 TrackRecord track_sequence(const TrackSequenceOptions& options, TrackingSource& source,

@@ -69,6 +69,15 @@ struct RadarSimParams {
   double vegetation_radius_min_m = 1.5;
   double vegetation_radius_max_m = 5.0;
   double vegetation_fill = 0.15;
+  // The vehicle is never inside a wall: occupied map cells within this distance of the route's
+  // centre line (the GT poses joined in order) are not solid at radar height (overhead
+  // structure, canopy, or things gone since mapping: the vehicle drove through them) and are
+  // rendered as free space. 1 m, about the car's half width, from the training drive: on
+  // oxford-sim-01 it takes the sweeps the odometry finds blinded from 73 to 13, and 1.5 or 2 m
+  // take none more while freeing 60 % or 130 % more cells (datasets/README.md, "Route
+  // clearance"). A sequence.json written before the key existed renders with 0
+  // (sim_params_as_written).
+  double route_clearance_m = 1.0;
   // Moving cars that no map holds, driving along the route in both directions.
   double traffic_per_km = 6.0;
   double car_length_m = 4.5;
@@ -86,6 +95,10 @@ nlohmann::json to_json(const RadarSimParams& params);
 RadarSimParams sim_params_from_json(const nlohmann::json& json,
                                     const std::string& source = "sim_params");
 RadarSimParams load_sim_params(const std::filesystem::path& path);
+// sim_params_from_json for a sequence.json's own sim_params: a key that did not exist when the
+// file was written takes the value that renders what was rendered then (route_clearance_m: 0),
+// so an existing sequence keeps its bytes until it is built again.
+RadarSimParams sim_params_as_written(const nlohmann::json& json, const std::string& source);
 // The params with all world and traffic effects off (the map is the world): a diagnostic.
 RadarSimParams without_world_changes(RadarSimParams params);
 

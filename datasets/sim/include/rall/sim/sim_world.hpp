@@ -22,6 +22,7 @@ struct CarBox {
 
 struct WorldEdits {
   int removed = 0, added = 0, vegetation_clumps = 0, moving_cars = 0;
+  long route_cleared_cells = 0;  // occupied cells freed within route_clearance_m of the route
 };
 
 // A route sampled by arc length: positions and headings at any distance along it.
@@ -32,6 +33,7 @@ class Route {
   core::Pose2 at(double s_m) const;  // s clamped to [0, length]
   // Distance from (x, y) to the nearest route pose (poses are ~2 m apart at 4 Hz).
   double distance_to(double x, double y) const;
+  const std::vector<core::Pose2>& poses() const { return poses_; }
 
  private:
   std::vector<core::Pose2> poses_;
@@ -64,6 +66,7 @@ class SimWorld {
     double s0_m, speed_mps, direction;  // direction +1 with the route, -1 against it
   };
   void edit_world(const RadarSimParams& params, uint64_t seed);
+  void clear_route_corridor(double clearance_m);
 
   cv::Mat materials_;
   uint64_t facet_seed_ = 0;

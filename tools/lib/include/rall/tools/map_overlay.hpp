@@ -26,11 +26,22 @@ struct MapTrack {
   std::string colour_label;
 };
 
+// Places marked on the picture (where a recovery ran, the frames of a fault): a circle of
+// radius_px at each position, and a legend entry.
+struct MapMarkers {
+  std::string label;
+  std::vector<core::Pose2> at;  // map frame
+  cv::Scalar bgr;
+  int radius_px = 8;
+  int thickness = 2;  // cv::FILLED fills
+};
+
 // The map window around every track (plus margin_m), scaled to about size_px on its long side,
 // with the tracks, a legend and a 100 m scale bar. BGR.
 cv::Mat draw_tracks_on_map(const cv::Mat& map, const core::MapInfo& info,
                            const std::vector<MapTrack>& tracks, const std::string& title,
-                           int size_px = 900, double margin_m = 30.0);
+                           int size_px = 900, double margin_m = 30.0,
+                           const std::vector<MapMarkers>& markers = {});
 
 // radar (CV_8UC1, vehicle frame, forward up) blended over the map crop at `pose` with the same
 // size and resolution. BGR.
