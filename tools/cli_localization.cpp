@@ -130,9 +130,8 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
                     "Declare the filter lost when the measurement's translation std stays above "
                     "this fraction of a uniform volume's (1: never; default: the measurement's, "
                     "net 0.85, mad 1)");
-  add_choice<core::ProcessNoise>(
-      track, "--process-noise", tr->process_noise,
-      {{"odometry", core::ProcessNoise::kOdometry}, {"fixed", core::ProcessNoise::kFixed}},
+  add_choice(
+      track, "--process-noise", tr->process_noise, core::process_noises(),
       "odometry (each step's own covariance, --odom-sigma-* its floor) | fixed (--odom-sigma-*)");
   track->add_option("--fault", tr->faults,
                     "KIND:A:B, repeatable: over frames [A, B) the radar reads blank (all zero), "

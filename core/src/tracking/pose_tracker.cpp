@@ -37,22 +37,27 @@ double default_lost_std_fraction(MeasurementKind kind) {
   return kind == MeasurementKind::kMad ? 1.0 : 0.85;
 }
 
+const base::NamedChoices<ProcessNoise>& process_noises() {
+  static const base::NamedChoices<ProcessNoise> table = {{"odometry", ProcessNoise::kOdometry},
+                                                         {"fixed", ProcessNoise::kFixed}};
+  return table;
+}
+
 const char* process_noise_name(ProcessNoise noise) {
-  return noise == ProcessNoise::kFixed ? "fixed" : "odometry";
+  return base::name_in(process_noises(), noise).c_str();
+}
+
+const base::NamedChoices<LostTrigger>& lost_triggers() {
+  static const base::NamedChoices<LostTrigger> table = {
+      {"nis", LostTrigger::kNis},
+      {"flat_measurement", LostTrigger::kFlatMeasurement},
+      {"rejected_odometry", LostTrigger::kRejectedOdometry},
+      {"ess_collapse", LostTrigger::kEssCollapse}};
+  return table;
 }
 
 const char* lost_trigger_name(LostTrigger trigger) {
-  switch (trigger) {
-    case LostTrigger::kNis:
-      return "nis";
-    case LostTrigger::kFlatMeasurement:
-      return "flat_measurement";
-    case LostTrigger::kRejectedOdometry:
-      return "rejected_odometry";
-    case LostTrigger::kEssCollapse:
-      return "ess_collapse";
-  }
-  return "unknown";
+  return base::name_in(lost_triggers(), trigger).c_str();
 }
 
 std::string tracking_filter_name(TrackingFilter filter) {

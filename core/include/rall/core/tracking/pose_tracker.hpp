@@ -29,6 +29,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "rall/base/named_choices.hpp"
 #include "rall/core/filter/kalman_tracker.hpp"
 #include "rall/core/filter/particle_filter.hpp"
 #include "rall/core/tracking/measurement_model.hpp"
@@ -50,9 +51,12 @@ enum class ProcessNoise {
   kOdometry,  // "odometry": the step's own covariance, step_covariance as its floor
   kFixed,     // "fixed": step_covariance on every step (before 2026-12-24)
 };
+// The names of the CLI and the reports, one table per enum.
+const base::NamedChoices<ProcessNoise>& process_noises();
 const char* process_noise_name(ProcessNoise noise);
 
 enum class LostTrigger { kNis, kFlatMeasurement, kRejectedOdometry, kEssCollapse };
+const base::NamedChoices<LostTrigger>& lost_triggers();
 const char* lost_trigger_name(LostTrigger trigger);
 
 struct PoseTrackerParams {
