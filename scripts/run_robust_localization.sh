@@ -6,7 +6,9 @@
 # route_clearance_m) when it has no sequence.json. FRAMES: A:B (default 0:1000, and the build
 # renders those frames; "all" builds and tracks every frame). The default sequences are the ten
 # that tracked before the issue. Runs whose report exists are kept (a rerun resumes); two run
-# side by side at one torch thread each, fp32 (the same figures on every CPU).
+# side by side at one torch thread each, fp32 (the same figures on every CPU). RALL_JOBS_ONLY=1
+# builds the sequences and writes RUNS/LABEL/jobs.txt without running it (to interleave the
+# jobs of two binaries).
 #   no regression:  run once with the binary of the issue's start, once with the current one,
 #                   then scripts/robust_localization_table.py
 set -euo pipefail
@@ -37,4 +39,5 @@ for s in "${sequences[@]}"; do
   done
 done
 echo "$(wc -l < "$jobs") runs left in $jobs"
+[ "${RALL_JOBS_ONLY:-0}" = 1 ] && exit 0
 parallel --will-cite -j "${RALL_JOBS:-2}" < "$jobs"
