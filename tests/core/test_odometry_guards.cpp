@@ -53,10 +53,11 @@ TEST(OdometryGuards, NearReturnFractionCountsAzimuthsWhoseStrongestBinIsNear) {
 TEST(OdometryGuards, TheAllowedChangeGrowsWithTheFramesSinceTheReference) {
   const core::OdometryGuardParams g;
   const Pose2 reference{2.0, 0.0, 0.0};
-  EXPECT_FALSE(core::implausible_step({2.9, 0.0, 0.0}, reference, 1, g));
-  EXPECT_TRUE(core::implausible_step({3.1, 0.0, 0.0}, reference, 1, g));
-  EXPECT_FALSE(core::implausible_step({3.1, 0.0, 0.0}, reference, 2, g));
-  EXPECT_TRUE(core::implausible_step({2.0, 0.6, 0.0}, reference, 1, g));
+  EXPECT_FALSE(core::implausible_step({0.0, 0.0, 0.0}, reference, 1, g));  // a frame's glitch
+  EXPECT_FALSE(core::implausible_step({5.9, 0.0, 0.0}, reference, 1, g));
+  EXPECT_TRUE(core::implausible_step({6.1, 0.0, 0.0}, reference, 1, g));
+  EXPECT_FALSE(core::implausible_step({6.1, 0.0, 0.0}, reference, 2, g));
+  EXPECT_TRUE(core::implausible_step({2.0, 1.1, 0.0}, reference, 1, g));
   EXPECT_TRUE(core::implausible_step({2.0, 0.0, 8.5 * kDeg}, reference, 1, g));
   EXPECT_FALSE(core::implausible_step({2.0, 0.0, 8.5 * kDeg}, reference, 2, g));
   core::OdometryGuardParams bad;
@@ -92,8 +93,8 @@ TEST(RadarOdometry, AJumpIsImplausibleAndAMissingSweepIsBridged) {
   Pose2 mid{};
   for (int k = 0; k < 3; ++k, mid = core::compose(mid, step))
     odometry.process(sweep_at(world, mid, step, 50 + k));
-  // The vehicle cannot move 3 m further in one frame than in the last.
-  const Pose2 jumped = core::compose(mid, {3.0, 0.0, 0.0});
+  // The vehicle cannot move 6 m further in one frame than in the last.
+  const Pose2 jumped = core::compose(mid, {6.0, 0.0, 0.0});
   const core::OdometryStep jump = odometry.process(sweep_at(world, jumped, step, 60));
   EXPECT_EQ(jump.status, core::OdometryStatus::kImplausible);
   EXPECT_NEAR(jump.step.x, step.x, 0.03);

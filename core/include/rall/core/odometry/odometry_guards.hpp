@@ -30,15 +30,16 @@ struct OdometryGuardParams {
   // becomes the whole local map, and the next sweep is matched against it. 0: never.
   int restart_after_rejections = 3;
   // Implausible steps: the change from the last accepted step allowed per frame since it (after
-  // k rejected steps, (k + 1) times these). Set from the GT of the training drive
-  // (oxford-sim-01): see core/README.md, "Odometry guards".
-  // On that drive |Δ forward| reaches 0.64 m (99.9th percentile 0.36 m; a start from rest) and
-  // |Δ lateral| 0.19 m: about 1.5 times the largest, so ICP's own noise on a true step never
-  // trips them. Its |Δ yaw| stays within 2.1 deg (99.9th 1.6 deg), but the drives of the
-  // generated worlds (`rall world`, the demo) turn in at once, 6.6 deg in one frame: 8 deg
-  // covers both.
-  double max_forward_change_m = 1.0;
-  double max_lateral_change_m = 0.5;
+  // k rejected steps, (k + 1) times these). A vehicle's own motion changes little in a frame (on
+  // the training drive, oxford-sim-01, |Δ forward| reaches 0.64 m, |Δ lateral| 0.19 m, |Δ yaw|
+  // 2.1 deg), but the recorded frames do not come at even intervals: RobotCar's GT holds frames
+  // whose step is 0 beside frames whose step is double (oxford-sim-04 frames 684-699: 3.5,
+  // 2.4, 0.9, 0.0, 2.6 m), and the simulator renders them as recorded. So the bounds are what no
+  // true step can change by: a whole step at 16 m/s at 4 Hz (4 m), a lateral metre, and 8 deg
+  // (the generated worlds' drives turn in at 6.6 deg in one frame). A stall against a wall the
+  // scan test catches (degenerate), a match gone wrong the inlier test (failed).
+  double max_forward_change_m = 4.0;
+  double max_lateral_change_m = 1.0;
   double max_yaw_change_rad = 0.1396;  // 8 deg
 };
 
