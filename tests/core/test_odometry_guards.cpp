@@ -22,10 +22,13 @@ core::PolarScan sweep_at(const std::vector<Eigen::Vector2d>& world, const Pose2&
   return test::polar_sweep(image, azimuths, kCts350x.res_m, false);
 }
 
-// The sensor inside structure: every azimuth's strongest return within a metre.
-core::PolarScan walled_in(core::PolarScan scan) {
+// Every azimuth's strongest return within a metre; `beyond` false: nothing comes back past 3 m
+// (the sensor inside a wall), true: the far structure still does (canopy around the sensor).
+core::PolarScan walled_in(core::PolarScan scan, bool beyond) {
   scan.intensities = scan.intensities.clone();
   const int near_bin = static_cast<int>(0.6 / scan.range_res_m);
+  const int far_bin = static_cast<int>(3.0 / scan.range_res_m);
+  if (!beyond) scan.intensities.colRange(far_bin, scan.intensities.cols).setTo(0);
   for (int r = 0; r < scan.intensities.rows; ++r) scan.intensities.at<uint8_t>(r, near_bin) = 255;
   return scan;
 }
@@ -72,7 +75,8 @@ TEST(RadarOdometry, ASweepFromInsideStructureIsRejectedAndTheNextIsMatchedAsBefo
   Pose2 mid{};
   for (int k = 0; k < 3; ++k, mid = core::compose(mid, step))
     ASSERT_FALSE(core::is_rejected(odometry.process(sweep_at(world, mid, step, 30 + k)).status));
-  const core::OdometryStep inside = odometry.process(walled_in(sweep_at(world, mid, step, 40)));
+  const core::OdometryStep inside =
+      odometry.process(walled_in(sweep_at(world, mid, step, 40), false));
   mid = core::compose(mid, step);
   EXPECT_EQ(inside.status, core::OdometryStatus::kDegenerate);
   EXPECT_GT(inside.near_return_fraction, 0.99);
@@ -84,6 +88,13 @@ TEST(RadarOdometry, ASweepFromInsideStructureIsRejectedAndTheNextIsMatchedAsBefo
   EXPECT_NEAR(after.step.x, step.x, 0.05);
   EXPECT_NEAR(after.step.theta, step.theta, 0.2 * kDeg);
   EXPECT_NEAR(odometry.pose().x, core::compose(mid, Pose2{}).x, 0.15);
+  // Blinded at the sensor but with the far structure intact: the strong match is kept.
+  mid = core::compose(mid, step);
+  const core::OdometryStep canopy =
+      odometry.process(walled_in(sweep_at(world, mid, step, 42), true));
+  EXPECT_GT(canopy.near_return_fraction, 0.99);
+  EXPECT_FALSE(core::is_rejected(canopy.status)) << core::to_string(canopy.status);
+  EXPECT_NEAR(canopy.step.x, step.x, 0.05);
 }
 
 TEST(RadarOdometry, AJumpIsImplausibleAndAMissingSweepIsBridged) {

@@ -17,6 +17,8 @@ void validate(const OdometryGuardParams& p) {
   if (p.min_features < 0) fail("min_features", "must be >= 0");
   if (p.restart_after_rejections < 0) fail("restart_after_rejections", "must be >= 0");
   if (!(p.max_step_sigma_m > 0)) fail("max_step_sigma_m", "must be > 0");
+  if (!(p.near_blind_inlier_fraction >= 0 && p.near_blind_inlier_fraction <= 1))
+    fail("near_blind_inlier_fraction", "must be in [0, 1]");
   if (!(p.min_inlier_fraction >= 0 && p.min_inlier_fraction <= 1))
     fail("min_inlier_fraction", "must be in [0, 1]");
   if (!(p.informative_near_fraction >= 0 && p.informative_near_fraction <= 1))
@@ -44,6 +46,10 @@ double near_return_fraction(const PolarScan& sweep, double near_range_m) {
 
 bool degenerate_scan(double near_fraction, int features, const OdometryGuardParams& p) {
   return near_fraction > p.max_near_fraction || features < p.min_features;
+}
+
+bool near_blinded(double near_fraction, const OdometryGuardParams& p) {
+  return near_fraction > p.max_near_fraction;
 }
 
 bool poor_match(int inliers, int features, const OdometryGuardParams& p) {

@@ -279,8 +279,9 @@ OdometryStep RadarOdometry::process(const PolarScan& sweep) {
   }
 
   const Pose2 prediction = params_.constant_velocity ? st.velocity : Pose2{};
-  if (params_.guards.enabled &&
-      degenerate_scan(out.near_return_fraction, out.features, params_.guards)) {
+  // Too few features cannot carry a match; a sweep blinded at the sensor is matched, and kept
+  // only when the match is strong.
+  if (params_.guards.enabled && out.features < params_.guards.min_features) {
     reject(out, OdometryStatus::kDegenerate, prediction);
     return finish();
   }
@@ -317,13 +318,16 @@ OdometryStep RadarOdometry::process(const PolarScan& sweep) {
   // The larger eigenvalue of the symmetric translation block.
   const double a = step_covariance(0, 0), b = step_covariance(0, 1), c = step_covariance(1, 1);
   const double step_sigma_m = std::sqrt(0.5 * (a + c) + std::hypot(0.5 * (a - c), b));
+  const bool blinded = near_blinded(out.near_return_fraction, guards);
+  if (guards.enabled &&
+      (step_sigma_m > guards.max_step_sigma_m ||
+       (blinded && icp.inliers < guards.near_blind_inlier_fraction * out.features))) {
+    reject(out, OdometryStatus::kDegenerate, prediction);
+    return finish();
+  }
   if (icp.degenerate || (guards.enabled && poor_match(icp.inliers, out.features, guards))) {
     reject(out, OdometryStatus::kFailed, prediction);
     restart_if_left_behind(out, features, prediction);
-    return finish();
-  }
-  if (guards.enabled && step_sigma_m > guards.max_step_sigma_m) {
-    reject(out, OdometryStatus::kDegenerate, prediction);
     return finish();
   }
   if (guards.enabled && st.accepted &&

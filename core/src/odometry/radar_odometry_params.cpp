@@ -56,6 +56,7 @@ nlohmann::json guards_json(const OdometryGuardParams& g) {
           {"near_range_m", g.near_range_m},
           {"max_near_fraction", g.max_near_fraction},
           {"min_features", g.min_features},
+          {"near_blind_inlier_fraction", g.near_blind_inlier_fraction},
           {"max_step_sigma_m", g.max_step_sigma_m},
           {"min_inlier_fraction", g.min_inlier_fraction},
           {"informative_near_fraction", g.informative_near_fraction},
@@ -71,6 +72,7 @@ void read_guards(const nlohmann::json& j, OdometryGuardParams& g, const std::str
   r.read("near_range_m", g.near_range_m);
   r.read("max_near_fraction", g.max_near_fraction);
   r.read("min_features", g.min_features);
+  r.read("near_blind_inlier_fraction", g.near_blind_inlier_fraction);
   r.read("max_step_sigma_m", g.max_step_sigma_m);
   r.read("min_inlier_fraction", g.min_inlier_fraction);
   r.read("informative_near_fraction", g.informative_near_fraction);

@@ -17,8 +17,11 @@ struct OdometryGuardParams {
   // Degenerate scans.
   double near_range_m = 2.0;
   double max_near_fraction = 0.5;  // of azimuths whose strongest bin lies within near_range_m
-  int min_features = 30;           // points after thinning
-  double max_step_sigma_m = 1.0;   // ICP's translation σ beyond this: no better than the fallback
+  // Such a sweep may still hold far structure (canopy close around the sensor, walls beyond it):
+  // its match is kept when at least this fraction of its features are inliers.
+  double near_blind_inlier_fraction = 0.45;
+  int min_features = 30;          // points after thinning
+  double max_step_sigma_m = 1.0;  // ICP's translation σ beyond this: no better than the fallback
   // A match whose inliers are fewer than this fraction of the sweep's features failed (kFailed):
   // against a local map it does not overlap, ICP settles with few pairs on the wrong place.
   double min_inlier_fraction = 0.3;
@@ -51,6 +54,8 @@ void validate(const OdometryGuardParams& params);
 double near_return_fraction(const PolarScan& sweep, double near_range_m);
 
 bool degenerate_scan(double near_fraction, int features, const OdometryGuardParams& params);
+// Whether the sweep returns mostly at the sensor (near_fraction above max_near_fraction).
+bool near_blinded(double near_fraction, const OdometryGuardParams& params);
 bool poor_match(int inliers, int features, const OdometryGuardParams& params);
 
 // `frames` frames since the reference step was accepted (1: it was the previous frame's).
