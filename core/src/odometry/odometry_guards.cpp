@@ -52,6 +52,10 @@ bool near_blinded(double near_fraction, const OdometryGuardParams& p) {
   return near_fraction > p.max_near_fraction;
 }
 
+bool informative_scan(double near_fraction, const OdometryGuardParams& p) {
+  return near_fraction <= p.informative_near_fraction;
+}
+
 bool poor_match(int inliers, int features, const OdometryGuardParams& p) {
   return inliers < p.min_inlier_fraction * features;
 }

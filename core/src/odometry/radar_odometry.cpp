@@ -236,7 +236,7 @@ void RadarOdometry::restart_if_left_behind(OdometryStep& out, const RadarFeature
   const OdometryGuardParams& g = params_.guards;
   if (!g.enabled || g.restart_after_rejections == 0 ||
       st.rejected_run < g.restart_after_rejections ||
-      out.near_return_fraction > g.informative_near_fraction)
+      !informative_scan(out.near_return_fraction, g))
     return;
   st.keyframes.clear();
   st.first_pending = false;

@@ -69,9 +69,8 @@ class FramePreparer {
       d.features = o.features;
       d.inliers = o.inliers;
       d.near_return_fraction = o.near_return_fraction;
-      d.scan_informative =
-          !dropped && informative(o.status) &&
-          o.near_return_fraction <= odometry_.params().guards.informative_near_fraction;
+      d.scan_informative = !dropped && informative(o.status) &&
+                           informative_scan(o.near_return_fraction, odometry_.params().guards);
       if (is_checkpoint_frame(options_, i)) f.odometry_state = odometry_.state();
     } else {
       if (i > first_)
@@ -84,7 +83,7 @@ class FramePreparer {
             extract_radar_features(f.polar, odometry_.params().features).points.size());
         d.near_return_fraction = near_return_fraction(f.polar, guards.near_range_m);
         d.scan_informative = !degenerate_scan(d.near_return_fraction, d.features, guards) &&
-                             d.near_return_fraction <= guards.informative_near_fraction;
+                             informative_scan(d.near_return_fraction, guards);
       } else {
         d.scan_informative = !dropped;
       }

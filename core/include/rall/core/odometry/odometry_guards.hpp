@@ -57,6 +57,8 @@ bool degenerate_scan(double near_fraction, int features, const OdometryGuardPara
 // Whether the sweep returns mostly at the sensor (near_fraction above max_near_fraction).
 bool near_blinded(double near_fraction, const OdometryGuardParams& params);
 bool poor_match(int inliers, int features, const OdometryGuardParams& params);
+// Whether a recovery may search with a sweep of this near-return fraction.
+bool informative_scan(double near_fraction, const OdometryGuardParams& params);
 
 // `frames` frames since the reference step was accepted (1: it was the previous frame's).
 bool implausible_step(const Pose2& step, const Pose2& reference, int frames,
