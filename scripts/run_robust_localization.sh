@@ -6,7 +6,8 @@
 # route_clearance_m) when it has no sequence.json. FRAMES: A:B (default 0:1000, and the build
 # renders those frames; "all" builds and tracks every frame). The default sequences are the ten
 # that tracked before the issue. Runs whose report exists are kept (a rerun resumes); two run
-# side by side at one torch thread each, fp32 (the same figures on every CPU). RALL_JOBS_ONLY=1
+# side by side at one torch thread each, fp32 (the same figures on every CPU; RALL_PRECISION=auto
+# runs the default path instead, bf16 where the CPU has it, about twice as fast). RALL_JOBS_ONLY=1
 # builds the sequences and writes RUNS/LABEL/jobs.txt without running it (to interleave the
 # jobs of two binaries).
 #   no regression:  run once with the binary of the issue's start, once with the current one,
@@ -35,7 +36,7 @@ for s in "${sequences[@]}"; do
     name="${m%% *}"; options="${m#* }"
     out="$runs/$label/$s-$name"
     [ -f "$out/report.json" ] && continue
-    echo "$rall track --sequence $seq_root/$s ${span[*]} --out $out $options --threads 1 --precision fp32 --resume --quiet > $out.log 2>&1" >> "$jobs"
+    echo "$rall track --sequence $seq_root/$s ${span[*]} --out $out $options --threads 1 --precision ${RALL_PRECISION:-fp32} --resume --quiet > $out.log 2>&1" >> "$jobs"
   done
 done
 echo "$(wc -l < "$jobs") runs left in $jobs"

@@ -83,6 +83,31 @@ TEST(LostTrack, ARunOfRejectedOdometryWaitsForAnInformativeScanAndSearches) {
   EXPECT_EQ(searched, 5 + n + 1);
 }
 
+TEST(LostTrack, ASweepThatCannotCarryAMatchIsNotMeasured) {
+  Fixture fx;
+  PoseTrackerParams params;
+  PoseTracker tracker(params, fx.mad.get(), fx.crop), measured(params, fx.mad.get(), fx.crop);
+  tracker.initialize(route(0));
+  measured.initialize(route(0));
+  // A rejected step's wide process noise and a scan from 3 m to the side: measured, the update
+  // pulls the estimate towards the wrong place; unmeasurable, the scan is never even read.
+  FrameInput in = step_into(1, true);
+  in.odometry->covariance = Eigen::Vector3d(1.0, 1.0, 1e-3).asDiagonal();
+  const auto wrong_scan = [&fx] { return fx.crop(compose(route(1), {0.0, 3.0, 0.0})); };
+  const TrackerStep with = measured.process(in, wrong_scan);
+  in.scan_measurable = false;
+  bool read = false;
+  const TrackerStep without = tracker.process(in, [&] {
+    read = true;
+    return wrong_scan();
+  });
+  EXPECT_FALSE(read);
+  EXPECT_FALSE(without.measured_std_m.has_value());
+  ASSERT_TRUE(with.measured_std_m.has_value());
+  EXPECT_LT(distance(without.estimate, route(1)), 1e-9);
+  EXPECT_GT(distance(with.estimate, route(1)), 0.3);
+}
+
 TEST(LostTrack, AFlatMeasurementTripsTheParticleFilterWhichIsReseeded) {
   Fixture fx;
   PoseTrackerParams params;

@@ -37,13 +37,14 @@ void write_odometry_csv(const std::filesystem::path& path, const core::TrackReco
 
 nlohmann::json odometry_summary(const core::TrackRecord& r) {
   nlohmann::json counts = nlohmann::json::object();
-  int rejected = 0, steps = 0;
+  int rejected = 0, steps = 0, not_measured = 0;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero(), max = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < r.diagnostics.size(); ++i) {
     const core::FrameDiagnostics& d = r.diagnostics[i];
     const std::string name = d.status ? core::to_string(*d.status) : "recorded";
     counts[name] = counts.value(name, 0) + 1;
     rejected += d.status && core::is_rejected(*d.status);
+    not_measured += d.measured_std_m < 0;
     if (i == 0) continue;  // the run's first frame has no step
     ++steps;
     sum += d.process_sigma;
@@ -52,6 +53,8 @@ nlohmann::json odometry_summary(const core::TrackRecord& r) {
   const Eigen::Vector3d mean = steps > 0 ? Eigen::Vector3d(sum / steps) : sum;
   return {{"status_counts", counts},
           {"rejected_steps", rejected},
+          // no measurement update: dropped sweeps and those that cannot carry a match
+          {"frames_not_measured", not_measured},
           {"process_sigma",
            {{"mean_x_m", mean.x()},
             {"mean_y_m", mean.y()},

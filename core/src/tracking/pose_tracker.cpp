@@ -178,7 +178,7 @@ TrackerStep PoseTracker::process(const FrameInput& in, const std::function<cv::M
   out.filter_ms = ms_since(t0);
   if (params_.filter != TrackingFilter::kOdometryOnly) {
     cv::Mat scan;
-    if (in.scan_available) {
+    if (in.scan_available && in.scan_measurable) {
       t0 = Clock::now();
       scan = scan_image();
       out.inputs_ms = ms_since(t0);

@@ -69,8 +69,12 @@ class FramePreparer {
       d.features = o.features;
       d.inliers = o.inliers;
       d.near_return_fraction = o.near_return_fraction;
-      d.scan_informative = !dropped && informative(o.status) &&
-                           informative_scan(o.near_return_fraction, odometry_.params().guards);
+      const OdometryGuardParams& guards = odometry_.params().guards;
+      d.scan_informative =
+          !dropped && informative(o.status) && informative_scan(o.near_return_fraction, guards);
+      // A blinded sweep whose match the odometry kept (far structure beyond) is measured.
+      f.input.scan_measurable =
+          informative(o.status) || !degenerate_scan(o.near_return_fraction, o.features, guards);
       if (is_checkpoint_frame(options_, i)) f.odometry_state = odometry_.state();
     } else {
       if (i > first_)
@@ -82,8 +86,9 @@ class FramePreparer {
         d.features = static_cast<int>(
             extract_radar_features(f.polar, odometry_.params().features).points.size());
         d.near_return_fraction = near_return_fraction(f.polar, guards.near_range_m);
-        d.scan_informative = !degenerate_scan(d.near_return_fraction, d.features, guards) &&
-                             informative_scan(d.near_return_fraction, guards);
+        f.input.scan_measurable = !degenerate_scan(d.near_return_fraction, d.features, guards);
+        d.scan_informative =
+            f.input.scan_measurable && informative_scan(d.near_return_fraction, guards);
       } else {
         d.scan_informative = !dropped;
       }
@@ -91,7 +96,8 @@ class FramePreparer {
     f.input.scan_informative = d.scan_informative;
     f.odometry_ms = ms_since(t0);
     t0 = Clock::now();
-    if (measuring_ && !dropped) f.scan_image = source_.model_scan(f.polar);
+    if (measuring_ && !dropped && f.input.scan_measurable)
+      f.scan_image = source_.model_scan(f.polar);
     f.scan_ms = ms_since(t0);
     return f;
   }

@@ -100,6 +100,10 @@ struct FrameInput {
   std::optional<OdometryInput> odometry;  // none on the first frame
   bool scan_available = true;             // false: no sweep this frame, so no measurement
   bool scan_informative = true;           // whether a recovery may search with this scan
+  // false: the sweep cannot carry a match (blinded at the sensor, too few features; the
+  // odometry's degenerate test), so no measurement update: its cost volume is flat or, worse,
+  // confidently wrong, and with a rejected step's wide process noise it would pull the track.
+  bool scan_measurable = true;
 };
 
 struct RecoveryOutcome {
