@@ -4,6 +4,7 @@ add_executable(rall_bench
   bench_metrics.cpp
   bench_cost_volume.cpp
   bench_model.cpp
+  bench_conv_layers.cpp
   bench_roofline.cpp
   bench_datasets.cpp
   bench_simulator.cpp

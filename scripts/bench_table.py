@@ -5,6 +5,7 @@ BM_X_Lever/<preset>/<lever> beside BM_X_Reference/<preset>) at the same threads,
 beside BM_X/<arg>_reference, the ratio. With --benchmark_repetitions the medians are used.
 
   scripts/bench_table.py RECORD.json [--out TABLE.md]
+  scripts/bench_table.py --conv-layers RECORD.json --out PREFIX   (conv_layer_table.py)
 """
 import argparse
 import json
@@ -32,6 +33,10 @@ def reference_of(name, rows):
 
 
 def main():
+    if "--conv-layers" in sys.argv[1:]:
+        import conv_layer_table
+        conv_layer_table.main([a for a in sys.argv[1:] if a != "--conv-layers"])
+        return
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("record")
     ap.add_argument("--out")
