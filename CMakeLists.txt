@@ -36,6 +36,9 @@ endif()
 find_package(CLI11 REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(Torch REQUIRED)  # here, so its imported targets are visible in every folder
+# oneDNN directly (Debian libdnnl-dev, the same libdnnl.so.2 LibTorch runs on): the U-Net kernel
+# of core/nn/onednn_unet.hpp.
+find_package(dnnl 2.6 CONFIG REQUIRED)
 
 # Warnings for the project's own code only; imported targets are SYSTEM includes.
 add_library(rall_warnings INTERFACE)

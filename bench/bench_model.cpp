@@ -7,6 +7,7 @@
 
 #include "network_flops.hpp"
 #include "rall/core/nn/inference_net.hpp"
+#include "rall/core/nn/onednn_unet.hpp"
 
 namespace {
 
@@ -36,6 +37,43 @@ BENCHMARK(BM_UNet)
     ->Unit(benchmark::kMillisecond)
     ->MinWarmUpTime(0.5)
     ->UseRealTime();
+
+// BM_UNetKernel/H/threads/<dtype>/<kernel>: one U-Net as nn::InferenceNet runs it, through
+// LibTorch (strided max pool) and through oneDNN's primitives directly (nn/onednn_unet.hpp),
+// fp32 and bf16, side by side in one run.
+void unet_kernel(benchmark::State& state, int64_t size, int threads, torch::Dtype dtype,
+                 ConvKernel kernel) {
+  torch::set_num_threads(threads);
+  torch::NoGradGuard no_grad;
+  nn::UNet unet;
+  unet->eval();
+  unet->to(dtype);
+  unet->strided_max_pool = true;
+  if (kernel == ConvKernel::kOneDnn)
+    unet->onednn = std::make_shared<nn::OneDnnUNet>(*unet, size, size, dtype);
+  const torch::Tensor input = torch::rand({1, 1, size, size}).to(dtype);
+  for (auto _ : state) benchmark::DoNotOptimize(unet(input).data_ptr());
+  state.SetItemsProcessed(state.iterations() * size * size);
+  rall::bench::set_gflop_rate(state, rall::bench::unet_flop(size));
+  state.counters["peak_rss_mb"] = peak_rss_mb();
+}
+
+const bool unet_kernels_registered = [] {
+  for (int64_t size : {128, 256, 512})
+    for (int threads : {1, 2})
+      for (const auto& [dtype, dtype_name] :
+           {std::make_pair(torch::kFloat32, "fp32"), std::make_pair(torch::kBFloat16, "bf16")})
+        for (ConvKernel kernel : {ConvKernel::kLibTorch, ConvKernel::kOneDnn}) {
+          const std::string name = "BM_UNetKernel/H:" + std::to_string(size) +
+                                   "/threads:" + std::to_string(threads) + "/" + dtype_name + "/" +
+                                   conv_kernel_name(kernel);
+          benchmark::RegisterBenchmark(name.c_str(), unet_kernel, size, threads, dtype, kernel)
+              ->Unit(benchmark::kMillisecond)
+              ->MinWarmUpTime(0.5)
+              ->UseRealTime();
+        }
+  return true;
+}();
 
 void BM_PatchNet(benchmark::State& state) {
   const int64_t size = state.range(0), n = state.range(1);

@@ -41,6 +41,7 @@ endif()
 # <torch/torch.h>; a precompiled header keeps the 2-core build bearable.
 add_library(rall_core_nn STATIC
   src/nn/unet.cpp
+  src/nn/onednn_unet.cpp
   src/nn/embedding.cpp
   src/nn/weights.cpp
   src/nn/embed.cpp
@@ -80,4 +81,4 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 set_source_files_properties(src/nn/cost_volume_fast.cpp src/nn/patch_gather.cpp PROPERTIES
   COMPILE_OPTIONS "${RALL_COST_VOLUME_FLAGS}" SKIP_PRECOMPILE_HEADERS ON)
-target_link_libraries(rall_core_nn PRIVATE ${OpenMP_CXX_LIBRARIES})
+target_link_libraries(rall_core_nn PRIVATE ${OpenMP_CXX_LIBRARIES} DNNL::dnnl)

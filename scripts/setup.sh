@@ -9,6 +9,7 @@ PACKAGES=(
   libopencv-dev libeigen3-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev libcli11-dev libssl-dev
   libdeflate-dev
+  libdnnl-dev
   clang libclang-rt-14-dev
   pybind11-dev python3-dev python3-numpy
   parallel

@@ -16,6 +16,16 @@ Precision precision_from_name(const std::string& name) {
   throw std::invalid_argument("unknown precision '" + name + "' (known: fp32, bf16, auto)");
 }
 
+std::string conv_kernel_name(ConvKernel kernel) {
+  return kernel == ConvKernel::kOneDnn ? "onednn" : "libtorch";
+}
+
+ConvKernel conv_kernel_from_name(const std::string& name) {
+  if (name == "libtorch") return ConvKernel::kLibTorch;
+  if (name == "onednn") return ConvKernel::kOneDnn;
+  throw std::invalid_argument("unknown conv kernel '" + name + "' (known: libtorch, onednn)");
+}
+
 bool cpu_has_native_bf16() {
   std::ifstream cpuinfo("/proc/cpuinfo");
   std::string line;

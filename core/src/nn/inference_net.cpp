@@ -1,5 +1,7 @@
 #include "rall/core/nn/inference_net.hpp"
 
+#include "rall/core/nn/onednn_unet.hpp"
+
 #include <ATen/Parallel.h>
 #include <omp.h>
 
@@ -38,6 +40,20 @@ InferenceNet::InferenceNet(RallNet net, InferenceOptions options)
   if (options_.precision == Precision::kBf16) {
     compute_dtype_ = torch::kBFloat16;
     net_->to(compute_dtype_);
+  }
+  conv_kernels_ = "libtorch";
+  if (options_.conv_kernel != ConvKernel::kOneDnn) return;
+  const int64_t s = net_->config.image_px;
+  try {
+    for (UNet* unet :
+         {&net_->embedding->radar_nn, &net_->embedding->lidar_nn, &net_->embedding->radar_pre_nn})
+      if (*unet) (*unet)->onednn = std::make_shared<OneDnnUNet>(**unet, s, s, compute_dtype_);
+    conv_kernels_ = "onednn";
+  } catch (const std::runtime_error& e) {
+    for (UNet* unet :
+         {&net_->embedding->radar_nn, &net_->embedding->lidar_nn, &net_->embedding->radar_pre_nn})
+      if (*unet) (*unet)->onednn.reset();
+    conv_kernels_ = std::string("libtorch (onednn unavailable: ") + e.what() + ")";
   }
 }
 

@@ -1,5 +1,7 @@
 #include "rall/core/nn/unet.hpp"
 
+#include "rall/core/nn/onednn_unet.hpp"
+
 namespace rall::core::nn {
 
 namespace F = torch::nn::functional;
@@ -53,6 +55,8 @@ torch::Tensor up_and_join(const torch::Tensor& coarse, const torch::Tensor& skip
 }  // namespace
 
 torch::Tensor UNetImpl::forward(const torch::Tensor& x) {
+  if (onednn && !(torch::GradMode::is_enabled() && x.requires_grad()) && onednn->accepts(x))
+    return onednn->forward(x);
   const torch::Tensor d1 = conv_down_1(x);
   const bool s = strided_max_pool;
   const torch::Tensor d2 = conv_down_2(pool(d1, s));

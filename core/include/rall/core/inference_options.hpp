@@ -12,14 +12,25 @@ enum class Precision {
           // stay fp32. Accuracy cost: results/bench/bf16_accuracy.json.
 };
 
+// Which kernels run the U-Nets' convolutions (bench: BM_ConvLayer, BM_UNet, results/bench/).
+enum class ConvKernel {
+  kLibTorch,  // torch::nn modules (oneDNN behind them, with a reorder around every convolution)
+  kOneDnn,    // oneDNN's primitives directly, blocked layout throughout (nn/onednn_unet.hpp);
+              // where oneDNN cannot build them, the LibTorch path runs instead
+};
+
 struct InferenceOptions {
   Precision precision = Precision::kFp32;
   // Scan branch (mask + radar U-Nets) and map branch (lidar U-Net) on two threads of one
   // OpenMP thread each, instead of one after the other on all threads.
   bool concurrent_branches = false;
+  ConvKernel conv_kernel = ConvKernel::kLibTorch;
 };
 
 std::string precision_name(Precision precision);
+std::string conv_kernel_name(ConvKernel kernel);
+// "libtorch" | "onednn"; throws std::invalid_argument naming the known values otherwise.
+ConvKernel conv_kernel_from_name(const std::string& name);
 // "fp32" | "bf16" | "auto" (default_precision()); throws std::invalid_argument naming the
 // known values otherwise.
 Precision precision_from_name(const std::string& name);

@@ -7,6 +7,7 @@
 //   -> difference tensor D (fp32 warp) -> patch scores -> offset distribution (fp32).
 #include <torch/torch.h>
 
+#include <string>
 #include <utility>
 
 #include "rall/core/inference_options.hpp"
@@ -32,6 +33,9 @@ class InferenceNet {
   const ModelConfig& config() const { return net_->config; }
   const OffsetGrid& grid() const { return net_->grid; }
   const InferenceOptions& options() const { return options_; }
+  // The U-Nets' convolution kernels that run: "libtorch", "onednn", or "libtorch (onednn
+  // unavailable: why)" where oneDNN could not build them.
+  const std::string& conv_kernels() const { return conv_kernels_; }
 
  private:
   torch::Tensor to_compute(const torch::Tensor& t) const;
@@ -39,6 +43,7 @@ class InferenceNet {
   RallNet net_;
   InferenceOptions options_;
   torch::Dtype compute_dtype_ = torch::kFloat32;
+  std::string conv_kernels_;
 };
 
 }  // namespace rall::core::nn
