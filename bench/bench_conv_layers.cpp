@@ -4,7 +4,8 @@
 // roofline_fraction (against a 128-channel 3x3 convolution at 64 px of the same dtype and
 // thread count, measured once in this process), bytes_per_second (compulsory traffic), and
 // uses_per_frame. scripts/bench_table.py --conv-layers RECORD renders the suite.
-// To add a kernel: a ConvKernel value, its name, and a case in make_layer().
+// To add a kernel: a ConvKernel value, its name, and a case in make_layer() (onednn_conv_layer
+// is one).
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
 
@@ -16,6 +17,7 @@
 #include <utility>
 
 #include "conv_layer_shapes.hpp"
+#include "onednn_conv_layer.hpp"
 
 namespace {
 
@@ -26,10 +28,19 @@ using rall::bench::PostOp;
 enum class ConvKernel {
   kLibTorch,              // torch conv2d + the network's post-ops, in the network's layout
   kLibTorchChannelsLast,  // the same ops on NHWC tensors (oneDNN's preferred layout)
+  kOneDnn,                // oneDNN's primitives, blocked layout, post-ops fused (onednn_conv_layer)
 };
 
 const char* kernel_name(ConvKernel kernel) {
-  return kernel == ConvKernel::kLibTorch ? "libtorch" : "libtorch_channels_last";
+  switch (kernel) {
+    case ConvKernel::kLibTorch:
+      return "libtorch";
+    case ConvKernel::kLibTorchChannelsLast:
+      return "libtorch_channels_last";
+    case ConvKernel::kOneDnn:
+      return "onednn";
+  }
+  return "?";
 }
 
 using LayerFn = std::function<torch::Tensor(const torch::Tensor&)>;
@@ -56,6 +67,10 @@ torch::MemoryFormat format_of(const ConvLayerShape& shape, ConvKernel kernel) {
 
 // The layer's function with its (random) weights bound, for `kernel` at `dtype`.
 LayerFn make_layer(const ConvLayerShape& shape, ConvKernel kernel, torch::Dtype dtype) {
+  if (kernel == ConvKernel::kOneDnn) {
+    std::function<torch::Tensor()> run = rall::bench::make_onednn_layer(shape, dtype);
+    return [run](const torch::Tensor&) { return run(); };
+  }
   const torch::MemoryFormat format = format_of(shape, kernel);
   const auto options = torch::TensorOptions().dtype(dtype);
   const torch::Tensor weight =
@@ -122,7 +137,7 @@ void conv_layer(benchmark::State& state, ConvLayerShape shape, ConvKernel kernel
 
 // Channels-last is a candidate only where the network holds NCHW (the U-Nets and heads).
 bool applies(const ConvLayerShape& shape, ConvKernel kernel) {
-  return kernel == ConvKernel::kLibTorch || shape.layout == Layout::kContiguous;
+  return kernel != ConvKernel::kLibTorchChannelsLast || shape.layout == Layout::kContiguous;
 }
 
 const bool registered = [] {
@@ -132,7 +147,8 @@ const bool registered = [] {
       for (const auto& [dtype, dtype_name] :
            {std::make_pair(torch::kFloat32, "fp32"), std::make_pair(torch::kBFloat16, "bf16")}) {
         for (int threads : {1, 2}) {
-          for (ConvKernel kernel : {ConvKernel::kLibTorch, ConvKernel::kLibTorchChannelsLast}) {
+          for (ConvKernel kernel :
+               {ConvKernel::kLibTorch, ConvKernel::kLibTorchChannelsLast, ConvKernel::kOneDnn}) {
             if (!applies(shape, kernel)) continue;
             const std::string name = std::string("BM_ConvLayer/") + preset + "/" + shape.name +
                                      "/" + dtype_name + "/threads:" + std::to_string(threads) +

@@ -94,7 +94,16 @@ BENCHMARK(BM_PatchNet)
     ->MinWarmUpTime(1.0)
     ->UseRealTime();
 
-enum class Path { kReference, kFp32, kFp32Concurrent, kBf16, kBf16Concurrent, kDefault };
+enum class Path {
+  kReference,
+  kFp32,
+  kFp32Concurrent,
+  kBf16,
+  kBf16Concurrent,
+  kFp32OneDnn,
+  kBf16OneDnn,
+  kDefault
+};
 
 InferenceOptions options_of(Path path) {
   switch (path) {
@@ -104,6 +113,10 @@ InferenceOptions options_of(Path path) {
       return {Precision::kBf16, false};
     case Path::kBf16Concurrent:
       return {Precision::kBf16, true};
+    case Path::kFp32OneDnn:
+      return {Precision::kFp32, false, ConvKernel::kOneDnn};
+    case Path::kBf16OneDnn:
+      return {Precision::kBf16, false, ConvKernel::kOneDnn};
     case Path::kDefault:
       return default_inference_options();
     default:
@@ -150,6 +163,9 @@ RALL_MEASUREMENT_BENCH("_Lever/quick/fp32", "quick", Path::kFp32, 2.0);
 RALL_MEASUREMENT_BENCH("_Lever/quick/fp32_concurrent", "quick", Path::kFp32Concurrent, 2.0);
 RALL_MEASUREMENT_BENCH("_Lever/quick/bf16", "quick", Path::kBf16, 2.0);
 RALL_MEASUREMENT_BENCH("_Lever/quick/bf16_concurrent", "quick", Path::kBf16Concurrent, 2.0);
+RALL_MEASUREMENT_BENCH("_Lever/quick/fp32_onednn", "quick", Path::kFp32OneDnn, 2.0);
+RALL_MEASUREMENT_BENCH("_Lever/quick/bf16_onednn", "quick", Path::kBf16OneDnn, 2.0);
+RALL_MEASUREMENT_BENCH("_Lever/paper/bf16_onednn", "paper", Path::kBf16OneDnn, 1.0);
 RALL_MEASUREMENT_BENCH("_Reference/paper", "paper", Path::kReference, 1.0);
 RALL_MEASUREMENT_BENCH("/paper", "paper", Path::kDefault, 1.0);
 
