@@ -30,7 +30,7 @@ std::vector<RegisteredCommand> register_example_commands(CLI::App& app) {
       ->capture_default_str();
   demo_cmd->add_option("--threads", demo->threads, "Render and torch threads")
       ->capture_default_str();
-  add_precision_option(demo_cmd, demo->precision);
+  add_precision_option(demo_cmd, demo->precision, demo->conv_kernel);
   demo_cmd->add_flag("--quiet", demo->quiet, kQuietHelp);
   demo_cmd->add_option("--weights", demo->weights,
                        "Model for the localization (default: the committed quick model)");

@@ -110,7 +110,7 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
                     "Training of the weights: l12 | l12_l3 (default: "
                     "from training.json beside them)");
   track->add_option("--threads", tr->threads, "Torch threads")->capture_default_str();
-  add_precision_option(track, tr->precision);
+  add_precision_option(track, tr->precision, tr->conv_kernel);
   add_choice<core::FramePipelining>(
       track, "--pipeline", tr->pipeline,
       {{"sequential", core::FramePipelining::kSequential},
@@ -165,7 +165,7 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
   search->add_option("--seed", sa->seed, "Seed of the samples")->capture_default_str();
   search->add_flag("--quiet", sa->quiet, kQuietHelp);
   search->add_option("--threads", sa->threads, "Torch threads")->capture_default_str();
-  add_precision_option(search, sa->precision);
+  add_precision_option(search, sa->precision, sa->conv_kernel);
   search->add_option("--out", sa->out, "report.json")->required();
   out.push_back({search, [sa] { return run_search(*sa); }});
 

@@ -13,13 +13,20 @@ namespace rall::tools {
 inline constexpr const char* kQuietHelp =
     "No progress output (otherwise a live line on a terminal, log lines when redirected)";
 
-// Every network command's --precision (core/inference_options.hpp).
-inline void add_precision_option(CLI::App* command, std::string& precision) {
+// Every network command's --precision and --conv-kernel (core/inference_options.hpp).
+inline void add_precision_option(CLI::App* command, std::string& precision,
+                                 std::string& conv_kernel) {
   command
       ->add_option("--precision", precision,
                    "Network arithmetic: fp32 (reference) | bf16 (oneDNN) | auto (bf16 where the "
                    "CPU has it natively; see results/bench/README.md)")
       ->check(CLI::IsMember({"fp32", "bf16", "auto"}))
+      ->capture_default_str();
+  command
+      ->add_option("--conv-kernel", conv_kernel,
+                   "U-Net convolutions: libtorch (reference) | onednn (oneDNN's primitives "
+                   "directly) | auto (the faster here; see results/bench/conv_layers.md)")
+      ->check(CLI::IsMember({"libtorch", "onednn", "auto"}))
       ->capture_default_str();
 }
 

@@ -57,7 +57,7 @@ std::vector<RegisteredCommand> register_table_commands(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   table_real->add_option("--seed", tr->seed, "Offsets and simulated scans")->capture_default_str();
   table_real->add_option("--threads", tr->threads, "Torch threads")->capture_default_str();
-  add_precision_option(table_real, tr->precision);
+  add_precision_option(table_real, tr->precision, tr->conv_kernel);
   table_real->add_flag("--quiet", tr->quiet, "No progress lines");
   table_real->add_flag("--check-ground-truth", tr->check_ground_truth,
                        "Record where map correlation would move each scan's pose (slow)");

@@ -23,7 +23,12 @@ std::string conv_kernel_name(ConvKernel kernel) {
 ConvKernel conv_kernel_from_name(const std::string& name) {
   if (name == "libtorch") return ConvKernel::kLibTorch;
   if (name == "onednn") return ConvKernel::kOneDnn;
-  throw std::invalid_argument("unknown conv kernel '" + name + "' (known: libtorch, onednn)");
+  if (name == "auto") return default_conv_kernel();
+  throw std::invalid_argument("unknown conv kernel '" + name + "' (known: libtorch, onednn, auto)");
+}
+
+ConvKernel default_conv_kernel() {
+  return ConvKernel::kLibTorch;
 }
 
 bool cpu_has_native_bf16() {
@@ -45,7 +50,12 @@ Precision default_precision() {
 }
 
 InferenceOptions default_inference_options() {
-  return {default_precision(), false};
+  return {default_precision(), false, default_conv_kernel()};
+}
+
+InferenceOptions inference_options_from_names(const std::string& precision,
+                                              const std::string& conv_kernel) {
+  return {precision_from_name(precision), false, conv_kernel_from_name(conv_kernel)};
 }
 
 }  // namespace rall::core

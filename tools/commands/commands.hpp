@@ -72,6 +72,7 @@ struct DemoArgs {
   int frames = 400;
   int threads = 2;
   std::string precision = "auto";
+  std::string conv_kernel = "auto";  // libtorch | onednn | auto
   bool quiet = false;
 };
 int run_demo(const DemoArgs& args);
@@ -120,6 +121,7 @@ struct TableRealArgs {
   uint64_t seed = 1;
   int threads = 2;
   std::string precision = "auto";
+  std::string conv_kernel = "auto";  // libtorch | onednn | auto
   bool quiet = false;
   bool check_ground_truth = false;  // per-scan map-correlation check of the poses (slow)
 };

@@ -50,6 +50,7 @@ nlohmann::json track_the_loop(const DemoArgs& args, const fs::path& out) {
   track.out = (out / "track").string();
   track.threads = args.threads;
   track.precision = args.precision;
+  track.conv_kernel = args.conv_kernel;
   track.quiet = args.quiet;
   track.checkpoint_every = 0;  // the demo starts again after a kill (tools/README.md)
   std::cout << "rall demo: localizing along the loop with " << track.weights << "\n";

@@ -28,7 +28,8 @@ struct TrackArgs {
   core::OdometrySource odometry = core::OdometrySource::kIcp;
   std::string label;  // training label for the report: l12 | l12_l3 | "" (from weights)
   int threads = 2, particles = 500;
-  std::string precision = "auto";  // of the network measurement: fp32 | bf16 | auto
+  std::string precision = "auto";    // of the network measurement: fp32 | bf16 | auto
+  std::string conv_kernel = "auto";  // of its U-Nets: libtorch | onednn | auto
   core::FramePipelining pipeline = core::FramePipelining::kSequential;
   unsigned long long seed = 1;
   double odom_sigma_m = 0.2, odom_sigma_deg = 1.0;  // Σ_m per step for tracking
@@ -53,6 +54,7 @@ struct SearchArgs {
   core::MeasurementKind measurement = core::MeasurementKind::kNetwork;
   int samples = 50, threads = 2;
   std::string precision = "auto";
+  std::string conv_kernel = "auto";
   double range_m = 18.0, range_deg = 18.0;
   unsigned long long seed = 1;
   bool quiet = false;

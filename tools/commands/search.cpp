@@ -28,7 +28,9 @@ double uniform(std::mt19937_64& engine, double lo, double hi) {
 }  // namespace
 
 int run_search(const SearchArgs& args) {
-  const core::Precision precision = core::precision_from_name(args.precision);
+  const core::InferenceOptions inference =
+      core::inference_options_from_names(args.precision, args.conv_kernel);
+  const core::Precision precision = inference.precision;
   const core::ModelConfig config =
       args.measurement == core::MeasurementKind::kMad
           ? core::load_config(args.preset.empty() ? "quick" : args.preset)
@@ -38,7 +40,7 @@ int run_search(const SearchArgs& args) {
     throw std::invalid_argument("--measurement net needs --weights");
   const auto model =
       args.measurement == core::MeasurementKind::kNetwork
-          ? core::make_network_measurement(args.weights, config, args.threads, {precision})
+          ? core::make_network_measurement(args.weights, config, args.threads, inference)
           : core::make_mad_measurement(config, args.threads);
   SequenceInputs inputs(args.sequence, config);
   const auto [first, end] =
@@ -78,6 +80,7 @@ int run_search(const SearchArgs& args) {
       {"weights", args.weights},
       {"precision",
        args.measurement == core::MeasurementKind::kNetwork ? core::precision_name(precision) : ""},
+      {"conv_kernels", model->conv_kernels()},
       {"config", core::to_json(config)},
       {"search_range_m", args.range_m},
       {"search_range_deg", args.range_deg},

@@ -67,14 +67,14 @@ core::ModelConfig mad_config(const core::ModelConfig& model) {
   return c;
 }
 
-std::vector<Block> make_blocks(const TableRealArgs& args, core::Precision precision) {
+std::vector<Block> make_blocks(const TableRealArgs& args, const core::InferenceOptions& inference) {
   std::map<std::pair<double, double>, Block> by_range;
   for (const std::string& w : args.weights) {
     Method m;
     m.kind = MethodKind::kNetwork;
     m.weights = w;
     m.label = model_label(w);
-    m.model = core::make_network_measurement(w, std::nullopt, args.threads, {precision});
+    m.model = core::make_network_measurement(w, std::nullopt, args.threads, inference);
     const core::ModelConfig& c = m.model->config();
     Block& b = by_range[{c.offset_range_m, c.offset_range_deg}];
     if (b.methods.empty()) b.config = c;
@@ -200,7 +200,9 @@ cv::Mat inputs_picture(const std::vector<Block>& blocks, const std::vector<RealS
 
 int run_table_real(const TableRealArgs& args) {
   if (args.weights.empty()) throw std::invalid_argument("rall table real: give --weights");
-  const core::Precision precision = core::precision_from_name(args.precision);
+  const core::InferenceOptions inference =
+      core::inference_options_from_names(args.precision, args.conv_kernel);
+  const core::Precision precision = inference.precision;
   const auto start = std::chrono::steady_clock::now();
   std::vector<RealScanSet> places = {load_robotcar_sample(args.data),
                                      load_mulran_sample(args.data)};
@@ -214,7 +216,7 @@ int run_table_real(const TableRealArgs& args) {
     inputs.insert(inputs.end(), p.inputs.begin(), p.inputs.end());
   }
   for (const std::string& w : args.weights) inputs.push_back(w);
-  std::vector<Block> blocks = make_blocks(args, precision);
+  std::vector<Block> blocks = make_blocks(args, inference);
   if (args.check_ground_truth)
     for (RealScanSet& p : places)
       p.ground_truth["per_scan_map_correlation_check"] = check_poses_by_map_correlation(p);
@@ -225,6 +227,12 @@ int run_table_real(const TableRealArgs& args) {
   report["offset_seed"] = args.seed;
   report["threads"] = args.threads;
   report["precision"] = core::precision_name(precision);
+  std::string conv_kernels;
+  for (const Block& b : blocks)
+    for (const Method& m : b.methods)
+      if (m.kind == MethodKind::kNetwork && conv_kernels.empty())
+        conv_kernels = m.model->conv_kernels();
+  report["conv_kernels"] = conv_kernels;
   report["blocks"] = nlohmann::json::array();
   for (Block& block : blocks) {
     nlohmann::json jb = {{"range_m", block.config.offset_range_m},

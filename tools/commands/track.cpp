@@ -97,7 +97,9 @@ nlohmann::json run_fingerprint(const TrackArgs& args, const SequenceInputs& inpu
 }  // namespace
 
 nlohmann::json track_and_report(const TrackArgs& args) {
-  const core::Precision precision = core::precision_from_name(args.precision);
+  const core::InferenceOptions inference =
+      core::inference_options_from_names(args.precision, args.conv_kernel);
+  const core::Precision precision = inference.precision;
   const core::TrackingFilter filter = args.filter;
   const core::OdometrySource odometry_source = args.odometry;
   const bool measuring = filter != core::TrackingFilter::kOdometryOnly;
@@ -105,9 +107,8 @@ nlohmann::json track_and_report(const TrackArgs& args) {
   const core::ModelConfig config = tracking_config(args);
   std::unique_ptr<core::MeasurementModel> model;
   if (measuring)
-    model = network
-                ? core::make_network_measurement(args.weights, config, args.threads, {precision})
-                : core::make_mad_measurement(config, args.threads);
+    model = network ? core::make_network_measurement(args.weights, config, args.threads, inference)
+                    : core::make_mad_measurement(config, args.threads);
   SequenceInputs inputs(args.sequence, config);
   const auto [first, end] =
       parse_frame_span(args.frames, static_cast<int>(inputs.sequence().size()));
@@ -157,6 +158,7 @@ nlohmann::json track_and_report(const TrackArgs& args) {
   method.threads = args.threads;
   method.pipeline = core::frame_pipelining_name(options.pipelining);
   method.precision = network ? core::precision_name(precision) : "";
+  method.conv_kernels = network ? model->conv_kernels() : "";
   method.odom_sigma_m = args.odom_sigma_m;
   method.odom_sigma_deg = args.odom_sigma_deg;
   method.weights = network ? args.weights : "";

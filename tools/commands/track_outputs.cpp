@@ -200,6 +200,7 @@ nlohmann::json write_track_outputs(const fs::path& out, const SequenceInputs& in
                       {"threads", method.threads},
                       {"pipeline", method.pipeline},
                       {"precision", method.precision},
+                      {"conv_kernels", method.conv_kernels},
                       {"process_noise", method.process_noise},
                       {"lost_std_fraction", method.lost_std_fraction},
                       {"odom_sigma_m", method.odom_sigma_m},

@@ -21,9 +21,10 @@ struct TrackMethod {
   core::ModelConfig config;  // of the measurement (its offset range bounds the divergence test)
   std::string filter, measurement, training, label, odometry, weights;
   int particles = 0;
-  int threads = 0;        // torch threads of the measurement
-  std::string pipeline;   // sequential | overlap
-  std::string precision;  // of the network measurement (fp32 | bf16); "" without one
+  int threads = 0;           // torch threads of the measurement
+  std::string pipeline;      // sequential | overlap
+  std::string precision;     // of the network measurement (fp32 | bf16); "" without one
+  std::string conv_kernels;  // its U-Nets' kernels that ran (libtorch | onednn); "" without one
   bool recovery = false;
   double lost_std_fraction = 1.0;
   std::string process_noise;  // odometry | fixed

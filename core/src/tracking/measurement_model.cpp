@@ -86,6 +86,7 @@ class NetworkMeasurement : public MeasurementModel {
     return zncc(scan_feature, map_feature);
   }
   const ModelConfig& config() const override { return net_.config(); }
+  std::string conv_kernels() const override { return net_.conv_kernels(); }
 
  private:
   OffsetMeasurement measure_features(const torch::Tensor& scan_feature,

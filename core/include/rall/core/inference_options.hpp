@@ -29,8 +29,11 @@ struct InferenceOptions {
 
 std::string precision_name(Precision precision);
 std::string conv_kernel_name(ConvKernel kernel);
-// "libtorch" | "onednn"; throws std::invalid_argument naming the known values otherwise.
+// "libtorch" | "onednn" | "auto" (default_conv_kernel()); throws std::invalid_argument naming
+// the known values otherwise.
 ConvKernel conv_kernel_from_name(const std::string& name);
+// The U-Net kernel `auto` picks (results/bench/conv_layers.md, measurement_model_levers.md).
+ConvKernel default_conv_kernel();
 // "fp32" | "bf16" | "auto" (default_precision()); throws std::invalid_argument naming the
 // known values otherwise.
 Precision precision_from_name(const std::string& name);
@@ -44,5 +47,8 @@ Precision default_precision();
 // What `rall track`, `demo`, `search` and `table real` run when not told otherwise:
 // default_precision(), branches one after the other (concurrent ones were slower, same file).
 InferenceOptions default_inference_options();
+// The CLI's --precision and --conv-kernel names (each with "auto"), sequential branches.
+InferenceOptions inference_options_from_names(const std::string& precision,
+                                              const std::string& conv_kernel);
 
 }  // namespace rall::core

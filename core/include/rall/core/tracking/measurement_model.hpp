@@ -11,6 +11,7 @@
 #include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "rall/core/inference_options.hpp"
@@ -60,6 +61,8 @@ class MeasurementModel {
   // offsets. MAD's embeddings are the images themselves.
   virtual double embedding_correlation(const cv::Mat& scan, const cv::Mat& map_crop) = 0;
   virtual const ModelConfig& config() const = 0;
+  // The network's U-Net kernels that run (nn::InferenceNet::conv_kernels()); "" without one.
+  virtual std::string conv_kernels() const { return ""; }
 };
 
 // Loads a model file (config from its metadata unless `config` is given); sets the torch threads.
