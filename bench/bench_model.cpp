@@ -102,6 +102,7 @@ enum class Path {
   kBf16Concurrent,
   kFp32OneDnn,
   kBf16OneDnn,
+  kBf16OneDnnConcurrent,
   kDefault
 };
 
@@ -117,6 +118,8 @@ InferenceOptions options_of(Path path) {
       return {Precision::kFp32, false, ConvKernel::kOneDnn};
     case Path::kBf16OneDnn:
       return {Precision::kBf16, false, ConvKernel::kOneDnn};
+    case Path::kBf16OneDnnConcurrent:
+      return {Precision::kBf16, true, ConvKernel::kOneDnn};
     case Path::kDefault:
       return default_inference_options();
     default:
@@ -165,6 +168,8 @@ RALL_MEASUREMENT_BENCH("_Lever/quick/bf16", "quick", Path::kBf16, 2.0);
 RALL_MEASUREMENT_BENCH("_Lever/quick/bf16_concurrent", "quick", Path::kBf16Concurrent, 2.0);
 RALL_MEASUREMENT_BENCH("_Lever/quick/fp32_onednn", "quick", Path::kFp32OneDnn, 2.0);
 RALL_MEASUREMENT_BENCH("_Lever/quick/bf16_onednn", "quick", Path::kBf16OneDnn, 2.0);
+RALL_MEASUREMENT_BENCH("_Lever/quick/bf16_onednn_concurrent", "quick", Path::kBf16OneDnnConcurrent,
+                       2.0);
 RALL_MEASUREMENT_BENCH("_Lever/paper/bf16_onednn", "paper", Path::kBf16OneDnn, 1.0);
 RALL_MEASUREMENT_BENCH("_Reference/paper", "paper", Path::kReference, 1.0);
 RALL_MEASUREMENT_BENCH("/paper", "paper", Path::kDefault, 1.0);

@@ -1,6 +1,6 @@
 // The oneDNN U-Net (onednn_unet.hpp) against UNetImpl's LibTorch forward, the kept reference:
-// fp32 to rounding, bf16 within bf16's precision, at one and two threads (it rebuilds its
-// primitives when the count changes), the LibTorch path for inputs it does not take, and the
+// fp32 to rounding, bf16 within bf16's precision, at one and two threads (primitives per
+// thread count), the LibTorch path for inputs it does not take, and the
 // whole measurement model through InferenceOptions' ConvKernel::kOneDnn.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -51,7 +51,7 @@ TEST(OneDnnUNet, Fp32EqualsTheLibTorchPathToRoundingOnOneAndTwoThreads) {
   torch::set_num_threads(2);
   EXPECT_LE(max_abs(fast.forward(x), want), 3e-5 * scale);
   torch::set_num_threads(1);
-  EXPECT_TRUE(torch::equal(fast.forward(x), got));  // rebuilt for one thread: the same bytes
+  EXPECT_TRUE(torch::equal(fast.forward(x), got));  // back on one thread's plan: the same bytes
 }
 
 TEST(OneDnnUNet, Bf16StaysWithinBf16sPrecisionOfTheLibTorchPath) {

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <cstring>
+#include <map>
 #include <oneapi/dnnl/dnnl.hpp>
 #include <stdexcept>
 #include <string>
@@ -59,8 +60,14 @@ struct OneDnnUNet::Impl {
   Type type;
   int64_t height, width;
   std::vector<ConvParams> down[5], up[4];  // conv_down_1..5, conv_up_5..2 (a, b)
-  int threads = -1;
-  memory input, output;  // the caller's tensors, handles set per call
+  // Kernels balance their work over the thread count they are built for: one plan per count
+  // (the concurrent branches run the U-Nets on one thread, the search's batch on all).
+  struct Plan {
+    memory input, output;  // the caller's tensors, handles set per call
+    std::vector<Step> steps;
+  };
+  std::map<int, Plan> plans;
+  memory input, output;  // of the plan being built
   std::vector<Step> steps;
 
   memory::desc any(int64_t c, int64_t h, int64_t w) const {
@@ -182,9 +189,15 @@ struct OneDnnUNet::Impl {
     return out;
   }
 
+  Plan& plan() {
+    const int threads = omp_get_max_threads();
+    if (auto it = plans.find(threads); it != plans.end()) return it->second;
+    build();
+    return plans[threads] = Plan{input, output, std::move(steps)};
+  }
+
   void build() {
     steps.clear();
-    threads = omp_get_max_threads();
     input = memory({{1, 1, height, width}, type, Tag::nchw}, engine, nullptr);
     const memory d1 = double_conv(input, down[0]);
     const memory d2 = double_conv(pool(d1), down[1]);
@@ -216,7 +229,7 @@ OneDnnUNet::OneDnnUNet(const UNetImpl& unet, int64_t height, int64_t width, torc
   for (int i = 0; i < 5; ++i) m.down[i] = conv_params(downs[i], dtype);
   for (int i = 0; i < 4; ++i) m.up[i] = conv_params(ups[i], dtype);
   try {
-    m.build();
+    m.plan();
   } catch (const dnnl::error& e) {
     throw std::runtime_error(std::string("OneDnnUNet: oneDNN could not build a primitive: ") +
                              e.what());
@@ -238,13 +251,12 @@ torch::Tensor OneDnnUNet::forward(const torch::Tensor& x) {
         "OneDnnUNet: input must be (1, 1, " + std::to_string(m.height) + ", " +
         std::to_string(m.width) + ") " + std::string(c10::toString(m.dtype)) + ", got " +
         std::string(c10::str(x.sizes())) + " " + std::string(c10::toString(x.scalar_type())));
-  // Kernels balance their work over the thread count they were built for.
-  if (omp_get_max_threads() != m.threads) m.build();
+  Impl::Plan& plan = m.plan();
   const torch::Tensor in = x.contiguous();
   torch::Tensor out = torch::empty({1, 8, m.height, m.width}, x.options());
-  m.input.set_data_handle(in.data_ptr());
-  m.output.set_data_handle(out.data_ptr());
-  for (Step& s : m.steps) s.primitive.execute(m.stream, s.args);
+  plan.input.set_data_handle(in.data_ptr());
+  plan.output.set_data_handle(out.data_ptr());
+  for (Step& step : plan.steps) step.primitive.execute(m.stream, step.args);
   m.stream.wait();
   return out;
 }

@@ -17,8 +17,8 @@ struct UNetImpl;
 class OneDnnUNet {
  public:
   // Copies the U-Net's weights at `dtype` (kFloat32 or kBFloat16) and builds the primitives for
-  // (1, 1, height, width) inputs at the current OpenMP thread count (rebuilt when that
-  // changes). Throws std::runtime_error when oneDNN cannot build one (the caller keeps the
+  // (1, 1, height, width) inputs at the current OpenMP thread count (another count, met in
+  // forward(), gets primitives of its own, kept beside these). Throws std::runtime_error when oneDNN cannot build one (the caller keeps the
   // LibTorch path).
   OneDnnUNet(const UNetImpl& unet, int64_t height, int64_t width, torch::Dtype dtype);
   ~OneDnnUNet();
