@@ -23,6 +23,9 @@ def clean(name):
 def reference_of(name, rows):
     if not name.endswith("_reference") and name + "_reference" in rows:
         return name + "_reference"
+    kernel = re.match(r"(BM_\w+/.*/)(\w+)$", name)  # BM_X/.../<kernel> beside .../libtorch
+    if kernel and kernel.group(2) != "libtorch" and kernel.group(1) + "libtorch" in rows:
+        return kernel.group(1) + "libtorch"
     m = re.match(r"(BM_\w+?)(_Lever)?/(\w+)(/[a-z0-9_]+)?(/threads:\d+)?$", name)
     if not m or name.startswith(m.group(1) + "_Reference"):
         return None

@@ -3,8 +3,11 @@ methods by two binaries (RUNS/BEFORE, RUNS/AFTER, from scripts/run_robust_locali
 each run's ATE RMSE before and after with their ratio, divergence, fractions of frames within
 1/2/4 m, recoveries and false trips (a recovery declared while the error was under 2 m) per 1000
 frames, and the mean NEES over frames within 4 m.
-  python3 scripts/robust_localization_table.py RUNS BEFORE AFTER --out PREFIX
-writes PREFIX.json and PREFIX.md."""
+  python3 scripts/robust_localization_table.py RUNS BEFORE AFTER --out PREFIX [--full-length]
+writes PREFIX.json and PREFIX.md. --full-length (the issue's four failing runs): the ratio only
+where both runs cover the same frames (the runs before the issue covered the first 1000 frames
+of three of them), and each run against the issue's bar: RaLL on the KF no divergence, >= 99 %
+of frames within 2 m, RMSE <= 0.6 m; MCL no divergence, RMSE <= 1.0 m."""
 import argparse
 import json
 import math
@@ -47,6 +50,13 @@ def run_figures(path):
             "git_commit": r["provenance"]["git_commit"]}
 
 
+def meets_bar(method, f):
+    if method == "l12-mcl":
+        return not f["diverged"] and f["trans_rmse_m"] <= 1.0
+    return (not f["diverged"] and (f["fraction_within_2m"] or 0) >= 0.99
+            and f["trans_rmse_m"] <= 0.6)
+
+
 def fmt(v, digits=3):
     if v is None:
         return "–"
@@ -63,6 +73,7 @@ def main():
     p.add_argument("before")
     p.add_argument("after")
     p.add_argument("--out", required=True)
+    p.add_argument("--full-length", action="store_true")
     a = p.parse_args()
     rows = []
     names = sorted(d for d in os.listdir(os.path.join(a.runs, a.after))
@@ -77,11 +88,15 @@ def main():
         if after is None:
             continue
         ratio = None
-        if before is not None and before["trans_rmse_m"] > 0:
+        same_frames = before is not None and before["frames"] == after["frames"]
+        if before is not None and before["trans_rmse_m"] > 0 and (same_frames or not a.full_length):
             ratio = after["trans_rmse_m"] / before["trans_rmse_m"]
-        rows.append({"sequence": sequence, "method": METHODS[method], "before": before,
-                     "after": after, "rmse_ratio": ratio,
-                     "within_plus_5_percent": ratio is not None and ratio <= 1.05})
+        row = {"sequence": sequence, "method": METHODS[method], "before": before,
+               "after": after, "rmse_ratio": ratio,
+               "within_plus_5_percent": ratio is not None and ratio <= 1.05}
+        if a.full_length:
+            row["meets_bar"] = meets_bar(method, after)
+        rows.append(row)
     frames_after = sum(r["after"]["frames"] for r in rows)
     trips_after = sum(r["after"]["false_trips"] or 0 for r in rows)
     summary = {"runs": len(rows),
@@ -93,6 +108,8 @@ def main():
                    1000.0 * trips_after / frames_after if frames_after else None,
                "max_false_trips_per_1000_frames_of_a_run_after":
                    max((r["after"]["false_trips_per_1000_frames"] or 0 for r in rows), default=None)}
+    if a.full_length:
+        summary["runs_meeting_bar"] = sum(r["meets_bar"] for r in rows)
     out = {"runs_dir": a.runs, "before": a.before, "after": a.after, "summary": summary,
            "rows": rows, "radar_source": "simulated"}
     write_text_atomically(a.out + ".json", json.dumps(out, indent=2) + "\n")
@@ -102,16 +119,22 @@ def main():
           f"against `{a.after}` (commit {rows[0]['after']['git_commit'] if rows else '–'}). "
           "Simulated radar, not the datasets'. A false trip is a recovery declared while the "
           "error was under 2 m; NEES over frames within 4 m of GT.", "",
-          "| sequence | method | RMSE before [m] | RMSE after [m] | ratio | diverged before / after "
-          "| within 2 m after | recoveries after | false trips / 1000 frames | NEES tracked |",
-          "|---|---|---|---|---|---|---|---|---|---|"]
+          "| sequence | method | " + ("frames before / after | " if a.full_length else "") +
+          "RMSE before [m] | RMSE after [m] | ratio | diverged before / after "
+          "| within 2 m after | recoveries after | false trips / 1000 frames | NEES tracked |" +
+          (" meets the bar |" if a.full_length else ""),
+          "|---|---|" + ("---|" if a.full_length else "") + "---|---|---|---|---|---|---|---|" +
+          ("---|" if a.full_length else "")]
     for r in rows:
         b, f = r["before"], r["after"]
-        md.append(f"| {r['sequence']} | {r['method']} | {fmt(b and b['trans_rmse_m'])} | "
+        frames = f"{fmt(b and b['frames'])} / {f['frames']} | " if a.full_length else ""
+        bar = f" {fmt(r['meets_bar'])} |" if a.full_length else ""
+        md.append(f"| {r['sequence']} | {r['method']} | {frames}{fmt(b and b['trans_rmse_m'])} | "
                   f"{fmt(f['trans_rmse_m'])} | {fmt(r['rmse_ratio'])} | "
                   f"{fmt(b and b['diverged'])} / {fmt(f['diverged'])} | "
                   f"{fmt(f['fraction_within_2m'])} | {f['recoveries']} | "
-                  f"{fmt(f['false_trips_per_1000_frames'], 2)} | {fmt(f['nees_mean_tracked'], 2)} |")
+                  f"{fmt(f['false_trips_per_1000_frames'], 2)} | {fmt(f['nees_mean_tracked'], 2)} |"
+                  + bar)
     md += ["", "Summary: " + ", ".join(f"{k} {fmt(v, 2)}" for k, v in summary.items()), ""]
     write_text_atomically(a.out + ".md", "\n".join(md))
     print("\n".join(md))

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# What the oneDNN U-Net kernel changes (issue #27's accuracy check): paired runs of rall track
+# (KF on the quick l12 and l12-l3 models, first 1000 frames of oxford-sim-02 and dcc-sim-02,
+# default precision, one thread each, the two sequences in parallel) and of rall table real
+# with --conv-kernel libtorch and onednn, then results/bench/conv_kernel_accuracy.*.
+#   scripts/run_conv_kernel_accuracy.sh DATA_DIR SEQ_ROOT RUNS_DIR
+# SEQ_ROOT/<name>: sequences from `rall dataset build <name> --frames 0:1000`. Resumable.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+data="${1:?DATA_DIR}"; seqs="${2:?SEQ_ROOT}"; runs="${3:?RUNS_DIR}"
+rall=./build/bin/rall
+mkdir -p "$runs/track"
+lane() {  # SEQUENCE
+  for kernel in libtorch onednn; do
+    for model in l12 l12-l3; do
+      local out="$runs/track/$1-$model-kf-$kernel"
+      [ -f "$out/report.json" ] && continue
+      "$rall" track --sequence "$seqs/$1" --frames 0:1000 --filter kf \
+        --weights "results/models/quick-$model/model.safetensors" --threads 1 \
+        --conv-kernel "$kernel" --quiet --out "$out"
+    done
+  done
+}
+lane oxford-sim-02 & lane dcc-sim-02 & wait
+for kernel in libtorch onednn; do
+  [ -f "$runs/real-$kernel/real_radar.json" ] && continue
+  "$rall" table real --data "$data" --weights results/models/quick-l12-l3/model.safetensors \
+    results/models/quick-l12/model.safetensors --conv-kernel "$kernel" --quiet \
+    --out "$runs/real-$kernel"
+done
+python3 scripts/conv_kernel_accuracy.py --tracks "$runs/track" \
+  --real-libtorch "$runs/real-libtorch/real_radar.json" \
+  --real-onednn "$runs/real-onednn/real_radar.json" --out results/bench/conv_kernel_accuracy.json
