@@ -32,6 +32,10 @@ def run_figures(path):
     false_trips = recovery.get("false_trips")
     if events is None:  # a report from before the issue: frames only, errors from errors.csv
         false_trips = None
+    else:  # recounted: reports before 2026-12-24 06:40 took the error of a recovery searching
+        # on its declared frame after the search (the estimate it had replaced)
+        false_trips = sum((e["error_before_m"] if e["declared_frame"] == e["frame"]
+                           else e["error_declared_m"]) < 2.0 for e in events)
     nees = r.get("nees") or {}
     ate = r["ate"]
     return {"frames": frames,

@@ -5,6 +5,11 @@ rall_add_test(test_tools
   test_provenance.cpp
   LIBS rall_tools_lib)
 
+# The report blocks of rall track (its source is the rall executable's own).
+rall_add_test(test_track_diagnostics test_track_diagnostics.cpp
+  ${CMAKE_SOURCE_DIR}/tools/commands/track_diagnostics.cpp LIBS rall_tools_lib rall_core_nn)
+target_include_directories(test_track_diagnostics PRIVATE ${CMAKE_SOURCE_DIR}/tools)
+
 # The RO table regenerated from the release data and checked against the committed baseline.
 add_test(NAME ro_table_regression
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ro_regression.sh $<TARGET_FILE:rall>

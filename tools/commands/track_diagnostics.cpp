@@ -70,7 +70,11 @@ nlohmann::json recovery_summary(const core::TrackRecord& r, int first, bool enab
   for (const core::RecoveryEvent& e : r.recoveries) {
     const std::size_t declared = static_cast<std::size_t>(e.declared_frame - first);
     const std::size_t at = static_cast<std::size_t>(e.frame - first);
-    const double declared_error = error_m(r.estimates.at(declared), r.gt.at(declared));
+    // A recovery searching on the frame it was declared replaced that frame's estimate: the
+    // error when declared is the one before the search.
+    const double declared_error = e.declared_frame == e.frame
+                                      ? error_m(e.before, r.gt.at(at))
+                                      : error_m(r.estimates.at(declared), r.gt.at(declared));
     const bool false_trip = declared_error < kFalseTripBoundM;
     false_trips += false_trip;
     frames.push_back(e.frame);
