@@ -7,8 +7,11 @@ table, libtorch against onednn.
                                   --real-onednn B/real_radar.json --out results/bench/conv_kernel_accuracy.json
 """
 import argparse
+import json
+import os
 
-from bf16_accuracy import paired_report
+from atomic_file import write_text_atomically
+from bf16_accuracy import paired_report, real_rows, sha256
 
 
 def main():
@@ -16,11 +19,33 @@ def main():
     ap.add_argument("--tracks", required=True)
     ap.add_argument("--real-libtorch", required=True)
     ap.add_argument("--real-onednn", required=True)
+    ap.add_argument("--real-fp32", nargs=2, metavar=("LIBTORCH", "ONEDNN"),
+                    help="the same table at --precision fp32 by each kernel")
     ap.add_argument("--out", required=True)
     args = ap.parse_args()
     paired_report(args.tracks, ("libtorch", "onednn"), "conv_kernels",
                   (args.real_libtorch, args.real_onednn), args.out,
                   "The oneDNN U-Net kernel: what it changes in results", "--conv-kernel")
+    if not args.real_fp32:
+        return
+    # At fp32 both kernels compute the same sums in another order: the change is rounding.
+    with open(args.out) as f:
+        report = json.load(f)
+    with open(args.real_fp32[0]) as f:
+        a = real_rows(json.load(f))
+    with open(args.real_fp32[1]) as f:
+        b = real_rows(json.load(f))
+    worst = max(max(abs(b[k][0] / a[k][0] - 1), abs(b[k][1] / a[k][1] - 1)) for k in a if k in b)
+    report["real_radar_table_fp32_max_relative_change"] = worst
+    for path in args.real_fp32:
+        report["provenance"]["inputs"][os.path.relpath(path)] = sha256(path)
+    write_text_atomically(args.out, json.dumps(report, indent=2) + "\n")
+    md_path = os.path.splitext(args.out)[0] + ".md"
+    with open(md_path) as f:
+        md = f.read()
+    write_text_atomically(md_path, md + f"\nAt `--precision fp32` the real-radar table moves by at "
+                          f"most {100 * worst:.4f} % (every row, both radars): the kernels differ "
+                          "only in rounding; the changes above are bf16's.\n")
 
 
 if __name__ == "__main__":

@@ -28,6 +28,14 @@ for kernel in libtorch onednn; do
     results/models/quick-l12/model.safetensors --conv-kernel "$kernel" --quiet \
     --out "$runs/real-$kernel"
 done
+for kernel in libtorch onednn; do
+  [ -f "$runs/real-fp32-$kernel/real_radar.json" ] && continue
+  "$rall" table real --data "$data" --weights results/models/quick-l12-l3/model.safetensors \
+    results/models/quick-l12/model.safetensors --conv-kernel "$kernel" --precision fp32 --quiet \
+    --out "$runs/real-fp32-$kernel"
+done
 python3 scripts/conv_kernel_accuracy.py --tracks "$runs/track" \
   --real-libtorch "$runs/real-libtorch/real_radar.json" \
-  --real-onednn "$runs/real-onednn/real_radar.json" --out results/bench/conv_kernel_accuracy.json
+  --real-onednn "$runs/real-onednn/real_radar.json" \
+  --real-fp32 "$runs/real-fp32-libtorch/real_radar.json" "$runs/real-fp32-onednn/real_radar.json" \
+  --out results/bench/conv_kernel_accuracy.json
