@@ -323,6 +323,10 @@ OdometryStep RadarOdometry::process(const PolarScan& sweep) {
       (step_sigma_m > guards.max_step_sigma_m ||
        (blinded && icp.inliers < guards.near_blind_inlier_fraction * out.features))) {
     reject(out, OdometryStatus::kDegenerate, prediction);
+    // A clear sweep whose match has no support (no pairs: the local map lies elsewhere) must
+    // restart the map too, or every later match fails the same way (riverside-sim-01: 2066
+    // frames degenerate after frame 140).
+    restart_if_left_behind(out, features, prediction);
     return finish();
   }
   if (icp.degenerate || (guards.enabled && poor_match(icp.inliers, out.features, guards))) {
