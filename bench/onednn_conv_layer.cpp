@@ -22,13 +22,12 @@ struct Layer {
 };
 
 // A memory of `desc` holding the values of `t` (any shape with the same element count).
-memory filled(const Layer& l, const memory::desc& desc, const torch::Tensor& t,
+memory filled(Layer& l, const memory::desc& desc, const torch::Tensor& t,
               const memory::desc& plain) {
   memory user(plain, l.engine, t.data_ptr());
   memory m(desc, l.engine);
-  dnnl::stream s(l.engine);
-  dnnl::reorder(user, m).execute(s, user, m);
-  s.wait();
+  dnnl::reorder(user, m).execute(l.stream, user, m);
+  l.stream.wait();
   return m;
 }
 
