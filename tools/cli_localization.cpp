@@ -130,6 +130,12 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
                     "Declare the filter lost when the measurement's translation std stays above "
                     "this fraction of a uniform volume's (1: never; default: the measurement's, "
                     "net 0.85, mad 1)");
+  track
+      ->add_option("--recovery-min-gain", tr->recovery_min_gain,
+                   "A recovery's search moves the filter only if its best embedding distance is "
+                   "below (1 - this) times that of the sub-volume around the prediction (0: "
+                   "always; default: the tracker's)")
+      ->check(CLI::Range(0.0, 1.0));
   add_choice(
       track, "--process-noise", tr->process_noise, core::process_noises(),
       "odometry (each step's own covariance, --odom-sigma-* its floor) | fixed (--odom-sigma-*)");
@@ -159,9 +165,13 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
   add_choice(search, "--measurement", sa->measurement, kMeasurements, "net | mad");
   search->add_option("--samples", sa->samples, "Sampled frames")->capture_default_str();
   search->add_option("--frames", sa->frames, "A:B to sample from (default: all)");
-  search->add_option("--range-m", sa->range_m, "Offsets within ±range [m]")->capture_default_str();
-  search->add_option("--range-deg", sa->range_deg, "Offsets within ±range [deg]")
+  search->add_option("--range-m", sa->range_m, "Search within ±range [m]")->capture_default_str();
+  search->add_option("--range-deg", sa->range_deg, "Search within ±range [deg]")
       ->capture_default_str();
+  search->add_option("--offset-range-m", sa->offset_range_m,
+                     "Sampled offsets within ±this [m] (default: --range-m)");
+  search->add_option("--offset-range-deg", sa->offset_range_deg,
+                     "Sampled offsets within ±this [deg] (default: --range-deg)");
   search->add_option("--seed", sa->seed, "Seed of the samples")->capture_default_str();
   search->add_flag("--quiet", sa->quiet, kQuietHelp);
   search->add_option("--threads", sa->threads, "Torch threads")->capture_default_str();

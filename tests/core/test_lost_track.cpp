@@ -83,6 +83,42 @@ TEST(LostTrack, ARunOfRejectedOdometryWaitsForAnInformativeScanAndSearches) {
   EXPECT_EQ(searched, 5 + n + 1);
 }
 
+// Declared lost while on track (a run of rejected steps that were in fact right): the search's
+// best sub-volume is the prediction's own, so with a margin it is declined and the filter goes
+// on untouched; from 15 m away the search beats the prediction's sub-volume and moves it.
+TEST(LostTrack, ASearchThatDoesNotBeatThePredictionsSubvolumeIsDeclined) {
+  Fixture fx;
+  PoseTrackerParams params;
+  params.lost_std_fraction = 1.0;
+  params.recovery_min_gain = 0.05;
+  for (const double kidnap_m : {0.0, 15.0}) {
+    PoseTracker tracker(params, fx.mad.get(), fx.crop);
+    tracker.initialize(route(0));
+    for (int f = 1; f < 5; ++f) tracker.process(step_into(f), fx.scan_at(f));
+    tracker.kidnap(compose(route(4), {kidnap_m, 0.0, 0.0}));
+    std::optional<RecoveryOutcome> searched;
+    TrackerStep s;
+    int f = 5;
+    for (; f < 5 + params.rejected_odometry_frames && !searched; ++f) {
+      s = tracker.process(step_into(f, true), fx.scan_at(f));
+      searched = s.recovery;
+    }
+    ASSERT_TRUE(searched.has_value()) << kidnap_m;
+    EXPECT_GT(searched->prior_embedding_distance, 0.0);
+    if (kidnap_m == 0.0) {
+      EXPECT_FALSE(searched->accepted);
+      EXPECT_GT(searched->embedding_distance, 0.95 * searched->prior_embedding_distance);
+      EXPECT_EQ(searched->after.x, searched->before.x);
+      EXPECT_EQ(s.estimate.x, searched->before.x);
+    } else {
+      EXPECT_TRUE(searched->accepted);
+      EXPECT_LT(searched->embedding_distance, 0.95 * searched->prior_embedding_distance);
+      for (const int end = f + 5; f < end; ++f) s = tracker.process(step_into(f), fx.scan_at(f));
+      EXPECT_LT(distance(s.estimate, route(f - 1)), 1.0);
+    }
+  }
+}
+
 TEST(LostTrack, ASweepThatCannotCarryAMatchIsNotMeasured) {
   Fixture fx;
   PoseTrackerParams params;

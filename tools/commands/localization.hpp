@@ -38,6 +38,8 @@ struct TrackArgs {
   bool no_recovery = false;
   // < 0: the measurement kind's (core::default_lost_std_fraction); see pose_tracker.hpp
   double lost_std_fraction = -1.0;
+  // < 0: the tracker's default (core::PoseTrackerParams::recovery_min_gain)
+  double recovery_min_gain = -1.0;
   core::ProcessNoise process_noise = core::ProcessNoise::kOdometry;
   std::vector<std::string> faults;  // KIND:A:B (core/tracking/scan_fault.hpp)
   int kidnap_frame = -1;  // at this frame the state jumps by `kidnap` (m, m, deg, body frame)
@@ -56,11 +58,14 @@ struct SearchArgs {
   std::string precision = "auto";
   std::string conv_kernel = "auto";
   double range_m = 18.0, range_deg = 18.0;
+  // The sampled offsets' range; < 0: the search's (small offsets probe a search around a prior
+  // near the truth, as a recovery declared while still on track)
+  double offset_range_m = -1.0, offset_range_deg = -1.0;
   unsigned long long seed = 1;
   bool quiet = false;
 };
-// Large-offset matching: `samples` frames with offsets drawn uniformly over ±range, each found
-// by the subspace-division search; report.json with the mean absolute error per axis.
+// Large-offset matching: `samples` frames with offsets drawn uniformly over ±offset range, each
+// found by the subspace-division search; report.json with the mean absolute error per axis.
 int run_search(const SearchArgs& args);
 
 }  // namespace rall::tools

@@ -46,6 +46,8 @@ int run_search(const SearchArgs& args) {
   const auto [first, end] =
       parse_frame_span(args.frames, static_cast<int>(inputs.sequence().size()));
   const core::OffsetSearchParams params{args.range_m, args.range_deg};
+  const double offset_m = args.offset_range_m < 0 ? args.range_m : args.offset_range_m;
+  const double offset_deg = args.offset_range_deg < 0 ? args.range_deg : args.offset_range_deg;
   std::mt19937_64 engine(args.seed);
   std::vector<metrics::Offset> estimated, truth;
   nlohmann::json samples = nlohmann::json::array();
@@ -53,9 +55,8 @@ int run_search(const SearchArgs& args) {
   core::Progress progress("search: sample", core::progress_mode(args.quiet));
   for (int s = 0; s < args.samples; ++s) {
     const int frame = first + static_cast<int>(uniform(engine, 0, end - first));
-    const core::Pose2 d{uniform(engine, -args.range_m, args.range_m),
-                        uniform(engine, -args.range_m, args.range_m),
-                        uniform(engine, -args.range_deg, args.range_deg) * M_PI / 180.0};
+    const core::Pose2 d{uniform(engine, -offset_m, offset_m), uniform(engine, -offset_m, offset_m),
+                        uniform(engine, -offset_deg, offset_deg) * M_PI / 180.0};
     const core::Pose2 gt = inputs.gt().at(frame);
     const core::Pose2 prior = core::prior_for_offset(gt, d);
     const cv::Mat scan = inputs.scan(frame);
@@ -66,7 +67,8 @@ int run_search(const SearchArgs& args) {
     samples.push_back({{"frame", frame},
                        {"truth_offset", {d.x, d.y, d.theta * 180 / M_PI}},
                        {"found_offset", {r.offset.x, r.offset.y, r.offset.theta * 180 / M_PI}},
-                       {"embedding_distance", r.embedding_distance}});
+                       {"embedding_distance", r.embedding_distance},
+                       {"prior_embedding_distance", r.prior_embedding_distance}});
     progress.update(s + 1, args.samples);
   }
   progress.finish();
@@ -84,6 +86,8 @@ int run_search(const SearchArgs& args) {
       {"config", core::to_json(config)},
       {"search_range_m", args.range_m},
       {"search_range_deg", args.range_deg},
+      {"offset_range_m", offset_m},
+      {"offset_range_deg", offset_deg},
       {"subvolumes", core::subvolume_centres(config, params).size()},
       {"offset_error", metrics::to_json(e)},
       {"seconds_per_sample", seconds / std::max(1, args.samples)},

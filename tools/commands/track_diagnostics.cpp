@@ -66,7 +66,7 @@ nlohmann::json odometry_summary(const core::TrackRecord& r) {
 
 nlohmann::json recovery_summary(const core::TrackRecord& r, int first, bool enabled) {
   nlohmann::json frames = nlohmann::json::array(), events = nlohmann::json::array();
-  int false_trips = 0;
+  int false_trips = 0, declined = 0;
   for (const core::RecoveryEvent& e : r.recoveries) {
     const std::size_t declared = static_cast<std::size_t>(e.declared_frame - first);
     const std::size_t at = static_cast<std::size_t>(e.frame - first);
@@ -77,6 +77,7 @@ nlohmann::json recovery_summary(const core::TrackRecord& r, int first, bool enab
                                       : error_m(r.estimates.at(declared), r.gt.at(declared));
     const bool false_trip = declared_error < kFalseTripBoundM;
     false_trips += false_trip;
+    declined += !e.accepted;
     frames.push_back(e.frame);
     events.push_back(
         {{"declared_frame", e.declared_frame},
@@ -90,11 +91,15 @@ nlohmann::json recovery_summary(const core::TrackRecord& r, int first, bool enab
          {"heading_error_after_deg",
           std::abs(core::wrap_angle(e.after.theta - r.gt.at(at).theta)) * kDegPerRad},
          {"subvolumes", e.subvolumes},
+         {"accepted", e.accepted},
+         {"embedding_distance", e.embedding_distance},
+         {"prior_embedding_distance", e.prior_embedding_distance},
          {"false_trip", false_trip}});
   }
   return {{"enabled", enabled},
           {"frames", frames},
           {"count", r.recoveries.size()},
+          {"declined", declined},  // searches that did not move the filter
           {"false_trips", false_trips},
           {"false_trip_bound_m", kFalseTripBoundM},
           {"events", events}};

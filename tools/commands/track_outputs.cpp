@@ -126,9 +126,12 @@ std::vector<MapMarkers> event_markers(const TrackMethod& method, const core::Tra
     if (core::fault_at(method.faults, first + static_cast<int>(i)))
       faults.at.push_back(record.gt[i]);
   MapMarkers recoveries{"recovery (large-offset search)", {}, cv::Scalar(200, 0, 200), 10, 2};
+  MapMarkers declined{
+      "declined search (no better than the prediction)", {}, cv::Scalar(150, 150, 150), 10, 2};
   for (const core::RecoveryEvent& e : record.recoveries)
-    recoveries.at.push_back(record.gt.at(static_cast<std::size_t>(e.frame - first)));
-  return {faults, recoveries};
+    (e.accepted ? recoveries : declined)
+        .at.push_back(record.gt.at(static_cast<std::size_t>(e.frame - first)));
+  return {faults, recoveries, declined};
 }
 
 void write_pictures(const fs::path& out, const SequenceInputs& inputs, const TrackMethod& method,
@@ -203,6 +206,7 @@ nlohmann::json write_track_outputs(const fs::path& out, const SequenceInputs& in
                       {"conv_kernels", method.conv_kernels},
                       {"process_noise", method.process_noise},
                       {"lost_std_fraction", method.lost_std_fraction},
+                      {"recovery_min_gain", method.recovery_min_gain},
                       {"odom_sigma_m", method.odom_sigma_m},
                       {"odom_sigma_deg", method.odom_sigma_deg},
                       {"weights", method.weights}};

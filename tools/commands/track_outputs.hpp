@@ -27,6 +27,7 @@ struct TrackMethod {
   std::string conv_kernels;  // its U-Nets' kernels that ran (libtorch | onednn); "" without one
   bool recovery = false;
   double lost_std_fraction = 1.0;
+  double recovery_min_gain = 0.0;
   std::string process_noise;  // odometry | fixed
   double odom_sigma_m = 0, odom_sigma_deg = 0;
   std::vector<core::ScanFault> faults;

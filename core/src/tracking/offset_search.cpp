@@ -48,11 +48,14 @@ OffsetSearchResult search_offset(MeasurementModel& model, const cv::Mat& scan,
   const std::vector<OffsetMeasurement> measured = model.measure_crops(scan, crops, at, true);
   for (std::size_t i = 0; i < centres.size(); ++i) {
     const OffsetMeasurement& m = measured[i];
+    const Pose2& c = centres[i];
+    if (c.x == 0.0 && c.y == 0.0 && c.theta == 0.0)
+      best.prior_embedding_distance = m.embedding_distance;
     if (m.embedding_distance < best.embedding_distance) {
       best.embedding_distance = m.embedding_distance;
       best.pose = boxplus(at[i], m.mean);
       best.variance = m.variance;
-      best.centre = centres[i];
+      best.centre = c;
     }
   }
   best.offset = boxminus(best.pose, prior);

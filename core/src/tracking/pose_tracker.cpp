@@ -146,12 +146,18 @@ void PoseTracker::recover(const cv::Mat& scan, TrackerStep& out) {
   r.frames_waited = waited_;
   r.before = mcl ? pf_.mean() : kf_.mean();
   const OffsetSearchResult found = search_offset(*model_, scan, crop_, r.before, params_.search);
-  Eigen::Matrix3d restart = found.variance.asDiagonal();
-  restart += params_.step_covariance;
-  if (mcl)
-    pf_.initialize(found.pose, restart);
-  else
-    kf_.initialize(found.pose, restart);
+  r.embedding_distance = found.embedding_distance;
+  r.prior_embedding_distance = found.prior_embedding_distance;
+  r.accepted = found.embedding_distance <=
+               (1.0 - params_.recovery_min_gain) * found.prior_embedding_distance;
+  if (r.accepted) {
+    Eigen::Matrix3d restart = found.variance.asDiagonal();
+    restart += params_.step_covariance;
+    if (mcl)
+      pf_.initialize(found.pose, restart);
+    else
+      kf_.initialize(found.pose, restart);
+  }
   r.after = mcl ? pf_.mean() : kf_.mean();
   r.subvolumes = found.subvolumes;
   nis_streak_ = flat_streak_ = rejected_streak_ = ess_streak_ = 0;

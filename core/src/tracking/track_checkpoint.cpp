@@ -68,7 +68,10 @@ nlohmann::json recovery_state(const RecoveryEvent& r) {
           {"trigger", r.trigger},
           {"before", pose_state(r.before)},
           {"after", pose_state(r.after)},
-          {"subvolumes", r.subvolumes}};
+          {"subvolumes", r.subvolumes},
+          {"accepted", r.accepted},
+          {"embedding_distance", r.embedding_distance},
+          {"prior_embedding_distance", r.prior_embedding_distance}};
 }
 
 RecoveryEvent recovery_from_state(const nlohmann::json& j, const std::string& what) {
@@ -79,6 +82,9 @@ RecoveryEvent recovery_from_state(const nlohmann::json& j, const std::string& wh
   r.before = pose_from_state(j.at("before"), what + " before");
   r.after = pose_from_state(j.at("after"), what + " after");
   r.subvolumes = j.at("subvolumes").get<int>();
+  r.accepted = j.at("accepted").get<bool>();
+  r.embedding_distance = j.at("embedding_distance").get<double>();
+  r.prior_embedding_distance = j.at("prior_embedding_distance").get<double>();
   return r;
 }
 

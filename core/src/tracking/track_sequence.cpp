@@ -193,6 +193,9 @@ TrackRecord track_sequence(const TrackSequenceOptions& options, TrackingSource& 
       e.before = r.recovery->before;
       e.after = r.recovery->after;
       e.subvolumes = r.recovery->subvolumes;
+      e.accepted = r.recovery->accepted;
+      e.embedding_distance = r.recovery->embedding_distance;
+      e.prior_embedding_distance = r.recovery->prior_embedding_distance;
       record.recoveries.push_back(e);
     }
     FrameDiagnostics diagnostics = frame.diagnostics;

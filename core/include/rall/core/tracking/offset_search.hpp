@@ -30,6 +30,9 @@ struct OffsetSearchResult {
   Eigen::Vector3d variance = Eigen::Vector3d::Zero();  // of the winning sub-volume's marginals
   Pose2 centre;  // of the winning sub-volume, relative to the prior
   double embedding_distance = 0.0;
+  // The best candidate's distance in the sub-volume centred on the prior: what the search must
+  // beat before a recovery moves the filter (pose_tracker.hpp, recovery_min_gain).
+  double prior_embedding_distance = 0.0;
   int subvolumes = 0;
 };
 

@@ -19,7 +19,11 @@
 //                      `ess_collapse_fraction` of their number for `recovery_frames` updates.
 // It then waits for an informative scan (one the odometry could match, or that passes the scan
 // tests), re-localizes with the large-offset search around the prediction, and restarts the
-// filter there (the Kalman filter re-initialised, the particles re-seeded).
+// filter there (the Kalman filter re-initialised, the particles re-seeded) if the search's best
+// sub-volume beats the prediction's own by `recovery_min_gain`; otherwise the search is declined
+// and the filter goes on from its prediction. In a feature-poor stretch a tracked filter's
+// measurement goes flat too, and there every sub-volume matches about equally badly: without
+// the margin the search jumps to whichever is marginally best, often 20 m away.
 #include <functional>
 #include <memory>
 #include <optional>
@@ -83,6 +87,10 @@ struct PoseTrackerParams {
   // Around the prediction; the heading range is wider than any heading error the odometry
   // reaches in a blind stretch.
   OffsetSearchParams search{18.0, 30.0};
+  // The search moves the filter only if its best embedding distance is below (1 - gain) times
+  // the best of the sub-volume centred on the prediction; 0 always moves it. Chosen on the
+  // training drive (tools/README.md, "Lost-track detection").
+  double recovery_min_gain = 0.0;
 };
 
 // The flat-measurement threshold (lost_std_fraction) a measurement kind is tracked with; chosen
@@ -111,6 +119,8 @@ struct RecoveryOutcome {
   int frames_waited = 0;  // from the frame it was declared lost to this one
   Pose2 before, after;    // the estimate before the search and the restarted filter's
   int subvolumes = 0;
+  bool accepted = true;  // false: declined (recovery_min_gain), the filter left as it was
+  double embedding_distance = 0, prior_embedding_distance = 0;  // OffsetSearchResult's
 };
 
 struct TrackerStep {
@@ -121,7 +131,7 @@ struct TrackerStep {
   std::optional<double> measured_std_m;                     // the measurement's translation σ
   std::optional<double> ess;                                // particle updates, before resampling
   std::optional<LostTrigger> declared_lost;                 // this frame
-  std::optional<RecoveryOutcome> recovery;  // the search ran this frame and restarted the filter
+  std::optional<RecoveryOutcome> recovery;  // the search ran this frame (accepted or declined)
   double inputs_ms = 0, measurement_ms = 0, filter_ms = 0, search_ms = 0;
 };
 

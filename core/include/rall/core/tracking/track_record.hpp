@@ -39,10 +39,12 @@ struct FrameDiagnostics {
 
 struct RecoveryEvent {
   int declared_frame = 0;  // declared lost
-  int frame = 0;           // the search ran and the filter restarted
+  int frame = 0;           // the search ran (and restarted the filter, if accepted)
   int trigger = 0;         // LostTrigger (pose_tracker.hpp)
-  Pose2 before, after;     // estimates before the search and after the restart
+  Pose2 before, after;     // estimates before the search and after it
   int subvolumes = 0;
+  bool accepted = true;  // false: declined, the search did not beat the prediction's sub-volume
+  double embedding_distance = 0, prior_embedding_distance = 0;  // best and prediction's
 };
 
 // Bit for bit (resumed runs are compared with uninterrupted ones).
@@ -57,7 +59,9 @@ inline bool operator==(const RecoveryEvent& a, const RecoveryEvent& b) {
     return p.x == q.x && p.y == q.y && p.theta == q.theta;
   };
   return a.declared_frame == b.declared_frame && a.frame == b.frame && a.trigger == b.trigger &&
-         same(a.before, b.before) && same(a.after, b.after) && a.subvolumes == b.subvolumes;
+         same(a.before, b.before) && same(a.after, b.after) && a.subvolumes == b.subvolumes &&
+         a.accepted == b.accepted && a.embedding_distance == b.embedding_distance &&
+         a.prior_embedding_distance == b.prior_embedding_distance;
 }
 
 struct TrackRecord {
