@@ -88,9 +88,10 @@ struct PoseTrackerParams {
   // reaches in a blind stretch.
   OffsetSearchParams search{18.0, 30.0};
   // The search moves the filter only if its best embedding distance is below (1 - gain) times
-  // the best of the sub-volume centred on the prediction; 0 always moves it. Chosen on the
-  // training drive (tools/README.md, "Lost-track detection").
-  double recovery_min_gain = 0.0;
+  // the best of the sub-volume centred on the prediction; 0 always moves it. Chosen on
+  // oxford-sim-01 (results/robust_localization/recovery_margin.md): relocalisations from far
+  // priors reached ratios of 0.71-0.96, jumps off a tracked prior 0.94-1.
+  double recovery_min_gain = 0.03;
 };
 
 // The flat-measurement threshold (lost_std_fraction) a measurement kind is tracked with; chosen
