@@ -136,6 +136,9 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
                    "below (1 - this) times that of the sub-volume around the prediction (0: "
                    "always; default: the tracker's)")
       ->check(CLI::Range(0.0, 1.0));
+  track->add_flag("--no-recovery-confirmation", tr->no_recovery_confirmation,
+                  "Let a recovery's first search decide alone (by default a second search on the "
+                  "next informative scan must land within 2 m / 4 deg of the first's answer)");
   add_choice(
       track, "--process-noise", tr->process_noise, core::process_noises(),
       "odometry (each step's own covariance, --odom-sigma-* its floor) | fixed (--odom-sigma-*)");

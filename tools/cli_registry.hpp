@@ -7,11 +7,22 @@
 #include <utility>
 #include <vector>
 
+#include "rall/core/inference_options.hpp"
+
 namespace rall::tools {
 
 // Every long command's --quiet (core/progress.hpp).
 inline constexpr const char* kQuietHelp =
     "No progress output (otherwise a live line on a terminal, log lines when redirected)";
+
+// The names of an enum's table, and "auto".
+template <typename E>
+std::vector<std::string> names_and_auto(const base::NamedChoices<E>& choices) {
+  std::vector<std::string> names;
+  for (const auto& [name, value] : choices) names.push_back(name);
+  names.push_back("auto");
+  return names;
+}
 
 // Every network command's --precision and --conv-kernel (core/inference_options.hpp).
 inline void add_precision_option(CLI::App* command, std::string& precision,
@@ -20,13 +31,13 @@ inline void add_precision_option(CLI::App* command, std::string& precision,
       ->add_option("--precision", precision,
                    "Network arithmetic: fp32 (reference) | bf16 (oneDNN) | auto (bf16 where the "
                    "CPU has it natively; see results/bench/README.md)")
-      ->check(CLI::IsMember({"fp32", "bf16", "auto"}))
+      ->check(CLI::IsMember(names_and_auto(core::precision_choices())))
       ->capture_default_str();
   command
       ->add_option("--conv-kernel", conv_kernel,
                    "U-Net convolutions: libtorch (reference) | onednn (oneDNN's primitives "
                    "directly) | auto (the faster here; see results/bench/conv_layers.md)")
-      ->check(CLI::IsMember({"libtorch", "onednn", "auto"}))
+      ->check(CLI::IsMember(names_and_auto(core::conv_kernel_choices())))
       ->capture_default_str();
 }
 

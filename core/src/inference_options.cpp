@@ -3,28 +3,52 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "rall/base/named_choices.hpp"
+
 namespace rall::core {
 
+namespace {
+
+// The enum's value named `name`, or `fallback` for "auto"; throws naming the known values.
+template <typename E>
+E choice_from_name(const base::NamedChoices<E>& choices, const std::string& name, E fallback,
+                   const char* what) {
+  if (name == "auto") return fallback;
+  if (const E* value = base::value_in(choices, name)) return *value;
+  std::string known;
+  for (const auto& [text, value] : choices) known += text + ", ";
+  throw std::invalid_argument("unknown " + std::string(what) + " '" + name + "' (known: " + known +
+                              "auto)");
+}
+
+}  // namespace
+
+const base::NamedChoices<Precision>& precision_choices() {
+  static const base::NamedChoices<Precision> table = {{"fp32", Precision::kFp32},
+                                                      {"bf16", Precision::kBf16}};
+  return table;
+}
+
+const base::NamedChoices<ConvKernel>& conv_kernel_choices() {
+  static const base::NamedChoices<ConvKernel> table = {{"libtorch", ConvKernel::kLibTorch},
+                                                       {"onednn", ConvKernel::kOneDnn}};
+  return table;
+}
+
 std::string precision_name(Precision precision) {
-  return precision == Precision::kBf16 ? "bf16" : "fp32";
+  return base::name_in(precision_choices(), precision);
 }
 
 Precision precision_from_name(const std::string& name) {
-  if (name == "fp32") return Precision::kFp32;
-  if (name == "bf16") return Precision::kBf16;
-  if (name == "auto") return default_precision();
-  throw std::invalid_argument("unknown precision '" + name + "' (known: fp32, bf16, auto)");
+  return choice_from_name(precision_choices(), name, default_precision(), "precision");
 }
 
 std::string conv_kernel_name(ConvKernel kernel) {
-  return kernel == ConvKernel::kOneDnn ? "onednn" : "libtorch";
+  return base::name_in(conv_kernel_choices(), kernel);
 }
 
 ConvKernel conv_kernel_from_name(const std::string& name) {
-  if (name == "libtorch") return ConvKernel::kLibTorch;
-  if (name == "onednn") return ConvKernel::kOneDnn;
-  if (name == "auto") return default_conv_kernel();
-  throw std::invalid_argument("unknown conv kernel '" + name + "' (known: libtorch, onednn, auto)");
+  return choice_from_name(conv_kernel_choices(), name, default_conv_kernel(), "conv kernel");
 }
 
 ConvKernel default_conv_kernel() {

@@ -84,38 +84,56 @@ TEST(LostTrack, ARunOfRejectedOdometryWaitsForAnInformativeScanAndSearches) {
 }
 
 // Declared lost while on track (a run of rejected steps that were in fact right): the search's
-// best sub-volume is the prediction's own, so with a margin it is declined and the filter goes
-// on untouched; from 15 m away the search beats the prediction's sub-volume and moves it.
-TEST(LostTrack, ASearchThatDoesNotBeatThePredictionsSubvolumeIsDeclined) {
+// best sub-volume is the prediction's own, so with a margin it is declined at once and the
+// filter goes on untouched. From 15 m away the search beats the prediction's sub-volume, a
+// second search on the next scan confirms it, and the filter moves. If the filter itself jumps
+// 8 m between the two searches (the first answer, carried along with it, then lies 8 m from the
+// second's), the recovery is declined as unconfirmed.
+TEST(LostTrack, ARecoveryMovesTheFilterOnlyWithAMarginAndASecondSearchThatAgrees) {
   Fixture fx;
   PoseTrackerParams params;
   params.lost_std_fraction = 1.0;
   params.recovery_min_gain = 0.05;
-  for (const double kidnap_m : {0.0, 15.0}) {
+  enum class Case { kOnTrack, kKidnapped, kJumpBetweenSearches };
+  for (const Case c : {Case::kOnTrack, Case::kKidnapped, Case::kJumpBetweenSearches}) {
     PoseTracker tracker(params, fx.mad.get(), fx.crop);
     tracker.initialize(route(0));
     for (int f = 1; f < 5; ++f) tracker.process(step_into(f), fx.scan_at(f));
-    tracker.kidnap(compose(route(4), {kidnap_m, 0.0, 0.0}));
-    std::optional<RecoveryOutcome> searched;
+    if (c != Case::kOnTrack) tracker.kidnap(compose(route(4), {15.0, 0.0, 0.0}));
+    std::optional<RecoveryOutcome> concluded;
     TrackerStep s;
     int f = 5;
-    for (; f < 5 + params.rejected_odometry_frames && !searched; ++f) {
+    const int trips_at = 5 + params.rejected_odometry_frames - 1;
+    for (; f <= trips_at + 1 && !concluded; ++f) {
+      if (c == Case::kJumpBetweenSearches && f == trips_at + 1)
+        tracker.kidnap(compose(s.estimate, {0.0, 8.0, 0.0}));
       s = tracker.process(step_into(f, true), fx.scan_at(f));
-      searched = s.recovery;
+      concluded = s.recovery;
     }
-    ASSERT_TRUE(searched.has_value()) << kidnap_m;
-    EXPECT_GT(searched->prior_embedding_distance, 0.0);
-    if (kidnap_m == 0.0) {
-      EXPECT_FALSE(searched->accepted);
-      EXPECT_GT(searched->embedding_distance, 0.95 * searched->prior_embedding_distance);
-      EXPECT_EQ(searched->after.x, searched->before.x);
-      EXPECT_EQ(s.estimate.x, searched->before.x);
-    } else {
-      EXPECT_TRUE(searched->accepted);
-      EXPECT_LT(searched->embedding_distance, 0.95 * searched->prior_embedding_distance);
-      for (const int end = f + 5; f < end; ++f) s = tracker.process(step_into(f), fx.scan_at(f));
-      EXPECT_LT(distance(s.estimate, route(f - 1)), 1.0);
+    const int at = static_cast<int>(c);
+    ASSERT_TRUE(concluded.has_value()) << at;
+    EXPECT_GT(concluded->prior_embedding_distance, 0.0) << at;
+    if (c == Case::kOnTrack) {
+      EXPECT_FALSE(concluded->accepted);
+      EXPECT_EQ(concluded->searches, 1);
+      EXPECT_EQ(f - 1, trips_at);
+      EXPECT_GT(concluded->embedding_distance, 0.95 * concluded->prior_embedding_distance);
+      EXPECT_EQ(s.estimate.x, concluded->before.x);
+      continue;
     }
+    EXPECT_LT(concluded->embedding_distance, 0.95 * concluded->prior_embedding_distance) << at;
+    EXPECT_EQ(concluded->searches, 2) << at;
+    EXPECT_EQ(f - 1, trips_at + 1) << at;
+    if (c == Case::kJumpBetweenSearches) {
+      EXPECT_FALSE(concluded->accepted);
+      EXPECT_NEAR(concluded->confirm_offset_m, 8.0, 2.0);
+      EXPECT_EQ(s.estimate.x, concluded->before.x);
+      continue;
+    }
+    EXPECT_TRUE(concluded->accepted);
+    EXPECT_LT(concluded->confirm_offset_m, params.confirm_radius_m);
+    for (const int end = f + 5; f < end; ++f) s = tracker.process(step_into(f), fx.scan_at(f));
+    EXPECT_LT(distance(s.estimate, route(f - 1)), 1.0);
   }
 }
 

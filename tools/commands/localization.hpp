@@ -40,6 +40,7 @@ struct TrackArgs {
   double lost_std_fraction = -1.0;
   // < 0: the tracker's default (core::PoseTrackerParams::recovery_min_gain)
   double recovery_min_gain = -1.0;
+  bool no_recovery_confirmation = false;  // the first search decides alone
   core::ProcessNoise process_noise = core::ProcessNoise::kOdometry;
   std::vector<std::string> faults;  // KIND:A:B (core/tracking/scan_fault.hpp)
   int kidnap_frame = -1;  // at this frame the state jumps by `kidnap` (m, m, deg, body frame)

@@ -90,6 +90,7 @@ nlohmann::json run_fingerprint(const TrackArgs& args, const SequenceInputs& inpu
           {"recovery", !args.no_recovery},
           {"lost_std_fraction", options.tracker.lost_std_fraction},
           {"recovery_min_gain", options.tracker.recovery_min_gain},
+          {"recovery_confirmation", options.tracker.confirm_recovery},
           {"process_noise", core::process_noise_name(options.tracker.process_noise)},
           {"faults", faults},
           {"kidnap", {args.kidnap_frame, args.kidnap}}};
@@ -130,6 +131,7 @@ nlohmann::json track_and_report(const TrackArgs& args) {
                                           ? args.lost_std_fraction
                                           : core::default_lost_std_fraction(args.measurement);
   if (args.recovery_min_gain >= 0) options.tracker.recovery_min_gain = args.recovery_min_gain;
+  options.tracker.confirm_recovery = !args.no_recovery_confirmation;
   options.tracker.process_noise = args.process_noise;
   options.kidnap_frame = args.kidnap_frame;
   options.kidnap = {args.kidnap[0], args.kidnap[1], args.kidnap[2] * M_PI / 180.0};
@@ -167,6 +169,7 @@ nlohmann::json track_and_report(const TrackArgs& args) {
   method.recovery = options.tracker.recover && measuring;
   method.lost_std_fraction = options.tracker.lost_std_fraction;
   method.recovery_min_gain = options.tracker.recovery_min_gain;
+  method.recovery_confirmation = options.tracker.confirm_recovery;
   method.process_noise = core::process_noise_name(options.tracker.process_noise);
   method.faults = options.faults;
   const nlohmann::json report =

@@ -94,6 +94,9 @@ nlohmann::json recovery_summary(const core::TrackRecord& r, int first, bool enab
          {"accepted", e.accepted},
          {"embedding_distance", e.embedding_distance},
          {"prior_embedding_distance", e.prior_embedding_distance},
+         {"searches", e.searches},
+         {"confirm_offset_m", e.confirm_offset_m},
+         {"confirm_offset_deg", e.confirm_offset_deg},
          {"false_trip", false_trip}});
   }
   return {{"enabled", enabled},

@@ -207,6 +207,7 @@ nlohmann::json write_track_outputs(const fs::path& out, const SequenceInputs& in
                       {"process_noise", method.process_noise},
                       {"lost_std_fraction", method.lost_std_fraction},
                       {"recovery_min_gain", method.recovery_min_gain},
+                      {"recovery_confirmation", method.recovery_confirmation},
                       {"odom_sigma_m", method.odom_sigma_m},
                       {"odom_sigma_deg", method.odom_sigma_deg},
                       {"weights", method.weights}};

@@ -28,6 +28,7 @@ struct TrackMethod {
   bool recovery = false;
   double lost_std_fraction = 1.0;
   double recovery_min_gain = 0.0;
+  bool recovery_confirmation = false;
   std::string process_noise;  // odometry | fixed
   double odom_sigma_m = 0, odom_sigma_deg = 0;
   std::vector<core::ScanFault> faults;

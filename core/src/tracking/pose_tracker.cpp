@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "rall/core/state_json.hpp"
+
 namespace rall::core {
 
 namespace {
@@ -84,6 +86,7 @@ void PoseTracker::initialize(const Pose2& pose) {
   if (params_.filter == TrackingFilter::kParticle) pf_.initialize(pose, params_.initial_covariance);
   nis_streak_ = flat_streak_ = rejected_streak_ = ess_streak_ = 0;
   pending_.reset();
+  candidate_.reset();
 }
 
 void PoseTracker::kidnap(const Pose2& pose) {
@@ -138,34 +141,55 @@ std::optional<LostTrigger> PoseTracker::lost_trigger() const {
   return std::nullopt;
 }
 
+Pose2 PoseTracker::mean() const {
+  return params_.filter == TrackingFilter::kParticle ? pf_.mean() : kf_.mean();
+}
+
 void PoseTracker::recover(const cv::Mat& scan, TrackerStep& out) {
-  const bool mcl = params_.filter == TrackingFilter::kParticle;
   const auto t0 = Clock::now();
+  const Pose2 estimate = mean();
+  const OffsetSearchResult found = search_offset(*model_, scan, crop_, estimate, params_.search);
+  out.search_ms = ms_since(t0);
+  const bool beats_prediction = found.embedding_distance <=
+                                (1.0 - params_.recovery_min_gain) * found.prior_embedding_distance;
   RecoveryOutcome r;
   r.trigger = *pending_;
   r.frames_waited = waited_;
-  r.before = mcl ? pf_.mean() : kf_.mean();
-  const OffsetSearchResult found = search_offset(*model_, scan, crop_, r.before, params_.search);
+  r.before = estimate;
+  r.subvolumes = found.subvolumes;
+  r.accepted = beats_prediction;
   r.embedding_distance = found.embedding_distance;
   r.prior_embedding_distance = found.prior_embedding_distance;
-  r.accepted = found.embedding_distance <=
-               (1.0 - params_.recovery_min_gain) * found.prior_embedding_distance;
+  if (candidate_) {
+    const Pose2 carried = compose(candidate_->pose, between(candidate_->at, estimate));
+    r.searches = 2;
+    r.embedding_distance = candidate_->embedding_distance;
+    r.prior_embedding_distance = candidate_->prior_embedding_distance;
+    r.confirm_offset_m = std::hypot(found.pose.x - carried.x, found.pose.y - carried.y);
+    r.confirm_offset_deg = std::abs(wrap_angle(found.pose.theta - carried.theta)) * 180.0 / M_PI;
+    r.accepted = beats_prediction && r.confirm_offset_m <= params_.confirm_radius_m &&
+                 r.confirm_offset_deg <= params_.confirm_deg;
+  } else if (beats_prediction && params_.confirm_recovery) {
+    candidate_ =
+        Candidate{found.pose, estimate, found.embedding_distance, found.prior_embedding_distance};
+    ++waited_;
+    return;
+  }
   if (r.accepted) {
     Eigen::Matrix3d restart = found.variance.asDiagonal();
     restart += params_.step_covariance;
-    if (mcl)
+    if (params_.filter == TrackingFilter::kParticle)
       pf_.initialize(found.pose, restart);
     else
       kf_.initialize(found.pose, restart);
   }
-  r.after = mcl ? pf_.mean() : kf_.mean();
-  r.subvolumes = found.subvolumes;
+  r.after = mean();
   nis_streak_ = flat_streak_ = rejected_streak_ = ess_streak_ = 0;
   pending_.reset();
+  candidate_.reset();
   waited_ = 0;
   frames_since_recovery_ = 0;
   out.recovery = r;
-  out.search_ms = ms_since(t0);
 }
 
 TrackerStep PoseTracker::process(const FrameInput& in, const std::function<cv::Mat()>& scan_image) {
@@ -220,7 +244,13 @@ nlohmann::json PoseTracker::state() const {
       {"streaks", {nis_streak_, flat_streak_, rejected_streak_, ess_streak_}},
       {"pending", pending_ ? nlohmann::json(static_cast<int>(*pending_)) : nlohmann::json(nullptr)},
       {"waited", waited_},
-      {"frames_since_recovery", frames_since_recovery_}};
+      {"frames_since_recovery", frames_since_recovery_},
+      {"candidate", nullptr}};
+  if (candidate_)
+    j["candidate"] = {{"pose", pose_state(candidate_->pose)},
+                      {"at", pose_state(candidate_->at)},
+                      {"embedding_distance", candidate_->embedding_distance},
+                      {"prior_embedding_distance", candidate_->prior_embedding_distance}};
   if (params_.filter == TrackingFilter::kParticle) j["particles"] = pf_.state();
   return j;
 }
@@ -248,6 +278,12 @@ void PoseTracker::restore(const nlohmann::json& j) {
     }
     waited_ = j.at("waited").get<int>();
     frames_since_recovery_ = j.at("frames_since_recovery").get<int>();
+    candidate_.reset();
+    if (const nlohmann::json& c = j.at("candidate"); !c.is_null())
+      candidate_ = Candidate{pose_from_state(c.at("pose"), "tracker state: candidate pose"),
+                             pose_from_state(c.at("at"), "tracker state: candidate at"),
+                             c.at("embedding_distance").get<double>(),
+                             c.at("prior_embedding_distance").get<double>()};
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(std::string("tracker state: ") + e.what());
   }

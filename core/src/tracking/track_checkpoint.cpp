@@ -71,7 +71,10 @@ nlohmann::json recovery_state(const RecoveryEvent& r) {
           {"subvolumes", r.subvolumes},
           {"accepted", r.accepted},
           {"embedding_distance", r.embedding_distance},
-          {"prior_embedding_distance", r.prior_embedding_distance}};
+          {"prior_embedding_distance", r.prior_embedding_distance},
+          {"searches", r.searches},
+          {"confirm_offset_m", r.confirm_offset_m},
+          {"confirm_offset_deg", r.confirm_offset_deg}};
 }
 
 RecoveryEvent recovery_from_state(const nlohmann::json& j, const std::string& what) {
@@ -85,6 +88,9 @@ RecoveryEvent recovery_from_state(const nlohmann::json& j, const std::string& wh
   r.accepted = j.at("accepted").get<bool>();
   r.embedding_distance = j.at("embedding_distance").get<double>();
   r.prior_embedding_distance = j.at("prior_embedding_distance").get<double>();
+  r.searches = j.at("searches").get<int>();
+  r.confirm_offset_m = j.at("confirm_offset_m").get<double>();
+  r.confirm_offset_deg = j.at("confirm_offset_deg").get<double>();
   return r;
 }
 

@@ -196,6 +196,9 @@ TrackRecord track_sequence(const TrackSequenceOptions& options, TrackingSource& 
       e.accepted = r.recovery->accepted;
       e.embedding_distance = r.recovery->embedding_distance;
       e.prior_embedding_distance = r.recovery->prior_embedding_distance;
+      e.searches = r.recovery->searches;
+      e.confirm_offset_m = r.recovery->confirm_offset_m;
+      e.confirm_offset_deg = r.recovery->confirm_offset_deg;
       record.recoveries.push_back(e);
     }
     FrameDiagnostics diagnostics = frame.diagnostics;

@@ -3,6 +3,8 @@
 // fp32. None of this changes the model file.
 #include <string>
 
+#include "rall/base/named_choices.hpp"
+
 namespace rall::core {
 
 enum class Precision {
@@ -27,6 +29,9 @@ struct InferenceOptions {
   ConvKernel conv_kernel = ConvKernel::kLibTorch;
 };
 
+// The names of the CLI and the reports, one table per enum ("auto" is the CLI's, not a value).
+const base::NamedChoices<Precision>& precision_choices();
+const base::NamedChoices<ConvKernel>& conv_kernel_choices();
 std::string precision_name(Precision precision);
 std::string conv_kernel_name(ConvKernel kernel);
 // "libtorch" | "onednn" | "auto" (default_conv_kernel()); throws std::invalid_argument naming

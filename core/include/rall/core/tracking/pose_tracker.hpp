@@ -20,10 +20,13 @@
 // It then waits for an informative scan (one the odometry could match, or that passes the scan
 // tests), re-localizes with the large-offset search around the prediction, and restarts the
 // filter there (the Kalman filter re-initialised, the particles re-seeded) if the search's best
-// sub-volume beats the prediction's own by `recovery_min_gain`; otherwise the search is declined
-// and the filter goes on from its prediction. In a feature-poor stretch a tracked filter's
-// measurement goes flat too, and there every sub-volume matches about equally badly: without
-// the margin the search jumps to whichever is marginally best, often 20 m away.
+// sub-volume beats the prediction's own by `recovery_min_gain` and a second search, on the next
+// informative scan, lands within `confirm_radius_m` / `confirm_deg` of the first's answer carried
+// along by the filter's motion; otherwise the recovery is declined and the filter goes on from
+// its prediction. In a feature-poor stretch a tracked filter's measurement goes flat too, and
+// there every sub-volume matches about equally badly: a single search jumps to whichever is
+// marginally best, often 20 m away, and the next scan's search picks another; a true
+// relocalisation finds the same place twice.
 #include <functional>
 #include <memory>
 #include <optional>
@@ -92,6 +95,11 @@ struct PoseTrackerParams {
   // oxford-sim-01 (results/robust_localization/recovery_margin.md): relocalisations from far
   // priors reached ratios of 0.71-0.96, jumps off a tracked prior 0.94-1.
   double recovery_min_gain = 0.03;
+  // The second search must agree with the first within the candidate grid's own resolution
+  // (quick: 2 m and 2° steps, so two steps of heading); false: the first search decides alone.
+  bool confirm_recovery = true;
+  double confirm_radius_m = 2.0;
+  double confirm_deg = 4.0;
 };
 
 // The flat-measurement threshold (lost_std_fraction) a measurement kind is tracked with; chosen
@@ -120,8 +128,11 @@ struct RecoveryOutcome {
   int frames_waited = 0;  // from the frame it was declared lost to this one
   Pose2 before, after;    // the estimate before the search and the restarted filter's
   int subvolumes = 0;
-  bool accepted = true;  // false: declined (recovery_min_gain), the filter left as it was
-  double embedding_distance = 0, prior_embedding_distance = 0;  // OffsetSearchResult's
+  bool accepted = true;  // false: declined (margin or confirmation), the filter left as it was
+  double embedding_distance = 0, prior_embedding_distance = 0;  // the first search's
+  int searches = 1;  // 2: a confirming search ran (this frame; the first on an earlier one)
+  double confirm_offset_m = -1.0;  // between the two searches' answers; -1 without a second
+  double confirm_offset_deg = -1.0;
 };
 
 struct TrackerStep {
@@ -132,7 +143,7 @@ struct TrackerStep {
   std::optional<double> measured_std_m;                     // the measurement's translation σ
   std::optional<double> ess;                                // particle updates, before resampling
   std::optional<LostTrigger> declared_lost;                 // this frame
-  std::optional<RecoveryOutcome> recovery;  // the search ran this frame (accepted or declined)
+  std::optional<RecoveryOutcome> recovery;  // the recovery concluded this frame (either way)
   double inputs_ms = 0, measurement_ms = 0, filter_ms = 0, search_ms = 0;
 };
 
@@ -164,6 +175,14 @@ class PoseTracker {
   void measure(const cv::Mat& scan, TrackerStep& out);
   std::optional<LostTrigger> lost_trigger() const;
   void recover(const cv::Mat& scan, TrackerStep& out);
+  Pose2 mean() const;
+
+  // A first search's answer waiting for its confirmation.
+  struct Candidate {
+    Pose2 pose;  // found
+    Pose2 at;    // the estimate it was searched around (the filter moves on from there)
+    double embedding_distance = 0, prior_embedding_distance = 0;
+  };
 
   PoseTrackerParams params_;
   MeasurementModel* model_;
@@ -172,6 +191,7 @@ class PoseTracker {
   ParticleFilter pf_;
   int nis_streak_ = 0, flat_streak_ = 0, rejected_streak_ = 0, ess_streak_ = 0;
   std::optional<LostTrigger> pending_;  // declared lost, waiting for an informative scan
+  std::optional<Candidate> candidate_;
   int waited_ = 0;
   int frames_since_recovery_ = 1 << 30;
 };

@@ -39,12 +39,15 @@ struct FrameDiagnostics {
 
 struct RecoveryEvent {
   int declared_frame = 0;  // declared lost
-  int frame = 0;           // the search ran (and restarted the filter, if accepted)
+  int frame = 0;           // the recovery concluded (and restarted the filter, if accepted)
   int trigger = 0;         // LostTrigger (pose_tracker.hpp)
   Pose2 before, after;     // estimates before the search and after it
   int subvolumes = 0;
-  bool accepted = true;  // false: declined, the search did not beat the prediction's sub-volume
-  double embedding_distance = 0, prior_embedding_distance = 0;  // best and prediction's
+  bool accepted = true;  // false: declined (no margin over the prediction, or unconfirmed)
+  double embedding_distance = 0, prior_embedding_distance = 0;  // first search: best, prediction's
+  int searches = 1;                // 2: confirmed or refuted by a second search on this frame
+  double confirm_offset_m = -1.0;  // between the two searches' answers; -1: one search
+  double confirm_offset_deg = -1.0;
 };
 
 // Bit for bit (resumed runs are compared with uninterrupted ones).
@@ -61,7 +64,8 @@ inline bool operator==(const RecoveryEvent& a, const RecoveryEvent& b) {
   return a.declared_frame == b.declared_frame && a.frame == b.frame && a.trigger == b.trigger &&
          same(a.before, b.before) && same(a.after, b.after) && a.subvolumes == b.subvolumes &&
          a.accepted == b.accepted && a.embedding_distance == b.embedding_distance &&
-         a.prior_embedding_distance == b.prior_embedding_distance;
+         a.prior_embedding_distance == b.prior_embedding_distance && a.searches == b.searches &&
+         a.confirm_offset_m == b.confirm_offset_m && a.confirm_offset_deg == b.confirm_offset_deg;
 }
 
 struct TrackRecord {
