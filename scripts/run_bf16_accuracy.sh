@@ -10,24 +10,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 data="${1:?DATA_DIR}"; seqs="${2:?SEQ_ROOT}"; runs="${3:?RUNS_DIR}"
 rall=./build/bin/rall
-mkdir -p "$runs/track"
-lane() {  # SEQUENCE
-  for precision in fp32 bf16; do
-    for model in l12 l12-l3; do
-      local out="$runs/track/$1-$model-kf-$precision"
-      [ -f "$out/report.json" ] && continue
-      "$rall" track --sequence "$seqs/$1" --frames 0:1000 --filter kf \
-        --weights "results/models/quick-$model/model.safetensors" --threads 1 \
-        --precision "$precision" --quiet --out "$out"
-    done
-  done
-}
-lane oxford-sim-02 & lane dcc-sim-02 & wait
-for precision in fp32 bf16; do
-  [ -f "$runs/real-$precision/real_radar.json" ] && continue
-  "$rall" table real --data "$data" --weights results/models/quick-l12-l3/model.safetensors \
-    results/models/quick-l12/model.safetensors --precision "$precision" --quiet \
-    --out "$runs/real-$precision"
-done
+source scripts/paired_runs.sh
+paired_tracks "$seqs" "$runs" --precision fp32 bf16
+for precision in fp32 bf16; do paired_real "$data" "$runs/real-$precision" --precision "$precision"; done
 python3 scripts/bf16_accuracy.py --tracks "$runs/track" --real-fp32 "$runs/real-fp32/real_radar.json" \
   --real-bf16 "$runs/real-bf16/real_radar.json" --out results/bench/bf16_accuracy.json

@@ -9,30 +9,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 data="${1:?DATA_DIR}"; seqs="${2:?SEQ_ROOT}"; runs="${3:?RUNS_DIR}"
 rall=./build/bin/rall
-mkdir -p "$runs/track"
-lane() {  # SEQUENCE
-  for kernel in libtorch onednn; do
-    for model in l12 l12-l3; do
-      local out="$runs/track/$1-$model-kf-$kernel"
-      [ -f "$out/report.json" ] && continue
-      "$rall" track --sequence "$seqs/$1" --frames 0:1000 --filter kf \
-        --weights "results/models/quick-$model/model.safetensors" --threads 1 \
-        --conv-kernel "$kernel" --quiet --out "$out"
-    done
-  done
-}
-lane oxford-sim-02 & lane dcc-sim-02 & wait
+source scripts/paired_runs.sh
+paired_tracks "$seqs" "$runs" --conv-kernel libtorch onednn
 for kernel in libtorch onednn; do
-  [ -f "$runs/real-$kernel/real_radar.json" ] && continue
-  "$rall" table real --data "$data" --weights results/models/quick-l12-l3/model.safetensors \
-    results/models/quick-l12/model.safetensors --conv-kernel "$kernel" --quiet \
-    --out "$runs/real-$kernel"
-done
-for kernel in libtorch onednn; do
-  [ -f "$runs/real-fp32-$kernel/real_radar.json" ] && continue
-  "$rall" table real --data "$data" --weights results/models/quick-l12-l3/model.safetensors \
-    results/models/quick-l12/model.safetensors --conv-kernel "$kernel" --precision fp32 --quiet \
-    --out "$runs/real-fp32-$kernel"
+  paired_real "$data" "$runs/real-$kernel" --conv-kernel "$kernel"
+  paired_real "$data" "$runs/real-fp32-$kernel" --conv-kernel "$kernel" --precision fp32
 done
 python3 scripts/conv_kernel_accuracy.py --tracks "$runs/track" \
   --real-libtorch "$runs/real-libtorch/real_radar.json" \
