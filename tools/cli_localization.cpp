@@ -70,6 +70,11 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
       ->capture_default_str();
   train->add_option("--seed", o.seed, "Seed of the samples")->capture_default_str();
   train->add_option("--validate-every", o.validate_every, "Steps")->capture_default_str();
+  train
+      ->add_option("--early-stop-min-steps", o.early_stop_min_steps,
+                   "The validation plateau may end the run only from this step on")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   train->add_option("--checkpoint-every", o.checkpoint_every, "Steps")->capture_default_str();
   train
       ->add_option("--validation-samples", o.validation_samples, "Size of the fixed validation set")

@@ -236,6 +236,27 @@ TEST(Trainer, BestModelIncludesTheStartingModel) {
   EXPECT_TRUE(fs::exists(out / "best.safetensors"));
 }
 
+// A plateau test that every validation passes (any change under 1000 %) stops the run at its
+// first chance, but never before early_stop_min_steps.
+TEST(Trainer, EarlyStopWaitsForItsMinimumStep) {
+  const SyntheticMap m;
+  const ModelConfig c = small_config();
+  const auto data = synthetic_data(m, c);
+  const fs::path out = fresh_dir("rall_trainer_early_stop");
+  auto o = few_steps(8);
+  o.early_stop_change = 10.0;
+  o.early_stop_window = 2;
+  const training::TrainingResult at_once =
+      training::train(c, o, data, {out / "a", "", true, false, true});
+  EXPECT_TRUE(at_once.early_stopped);
+  EXPECT_EQ(at_once.steps_done, 2);
+  o.early_stop_min_steps = 6;
+  const training::TrainingResult later =
+      training::train(c, o, data, {out / "b", "", true, false, true});
+  EXPECT_TRUE(later.early_stopped);
+  EXPECT_EQ(later.steps_done, 6);
+}
+
 TEST(Trainer, IdentityStageLowersTheReconstructionError) {
   const SyntheticMap m;
   const ModelConfig c = small_config();

@@ -57,7 +57,8 @@ void check_inputs(const ModelConfig& config, const TrainingOptions& o, const Tra
 // Whether the validation error moved by less than the threshold over the window.
 bool plateaued(const TrainingOptions& o, const nlohmann::json& history, int64_t step,
                double error) {
-  if (o.early_stop_change <= 0.0 || step < o.early_stop_window) return false;
+  if (o.early_stop_change <= 0.0 || step < o.early_stop_window || step < o.early_stop_min_steps)
+    return false;
   const nlohmann::json* then = nullptr;
   for (const auto& h : history)
     if (h.at("step").get<int64_t>() <= step - o.early_stop_window) then = &h;

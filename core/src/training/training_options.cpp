@@ -47,6 +47,7 @@ nlohmann::json to_json(const TrainingOptions& o) {
           {"validation_samples", o.validation_samples},
           {"early_stop_change", o.early_stop_change},
           {"early_stop_window", o.early_stop_window},
+          {"early_stop_min_steps", o.early_stop_min_steps},
           {"l12_weight_in_l3", o.l12_weight_in_l3},
           {"l3_covariance_gradient", o.l3_covariance_gradient},
           {"l3_form", l3_form_name(o.l3_form)},
@@ -79,6 +80,7 @@ TrainingOptions training_options_from_json(const nlohmann::json& j, const std::s
   r.read("validation_samples", o.validation_samples);
   r.read("early_stop_change", o.early_stop_change);
   r.read("early_stop_window", o.early_stop_window);
+  r.read("early_stop_min_steps", o.early_stop_min_steps);
   r.read("l12_weight_in_l3", o.l12_weight_in_l3);
   r.read("l3_covariance_gradient", o.l3_covariance_gradient);
   std::string name;

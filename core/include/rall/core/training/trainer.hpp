@@ -62,6 +62,9 @@ struct TrainingOptions {
   // early_stop_window steps (0 disables).
   double early_stop_change = 0.05;
   int64_t early_stop_window = 2000;
+  // Never before this step: one validation set of 48 samples is noisy (quick-l12-cont went
+  // 0.325 -> 0.409 -> 0.293 over 2 000 steps).
+  int64_t early_stop_min_steps = 0;
   double l12_weight_in_l3 = 1.0;  // stage l3: weight of the per-update L1 + L2 next to L3
   // Stage l3: whether L3's gradient reaches the network through the update's covariance Σ_o
   // (the marginals' variances) as well as through its mean. The release stops it there.
