@@ -13,6 +13,11 @@ Over both models' samples: where every relocalisation's ratio is below every fal
 gain puts the threshold in the middle of that gap (1 - the mean of the largest relocalisation
 ratio and the smallest false-jump ratio, rounded to 0.005); otherwise the gain of the grid with
 the fewest wrong decisions (relocalisations declined plus false jumps taken).
+
+The confirming search's tolerance (pose_tracker.hpp, confirm_radius_m / confirm_deg): two searches
+that both found the truth differ by at most the sum of their errors, so twice the 95th
+percentile of one search's error over the far probes that found the right place (within 5 m:
+inside the true sub-volume), rounded up to 0.5 m / 0.5 deg.
   python3 scripts/recovery_margin_table.py PROBES --out PREFIX   (PREFIX.json, PREFIX.md)"""
 import argparse
 import glob
@@ -72,6 +77,27 @@ def choose(samples, rows):
                                       + row["false_jumps_taken"]))["gain"]
 
 
+def search_errors(reports):
+    """Translation [m] and heading [deg] errors of the far probes' searches that found the right
+    place (within 5 m of the truth)."""
+    out = []
+    for report in reports:
+        if report["offset_range_m"] <= 1.0:
+            continue
+        for s in report["samples"]:
+            t, f = s["truth_offset"], s["found_offset"]
+            error_m = math.hypot(f[0] - t[0], f[1] - t[1])
+            if error_m < 5.0:
+                out.append((error_m, abs((f[2] - t[2] + 180.0) % 360.0 - 180.0)))
+    return out
+
+
+def tolerance(values):
+    values = sorted(values)
+    p95 = values[min(len(values) - 1, int(0.95 * len(values)))]
+    return p95, math.ceil(2.0 * p95 / 0.5) * 0.5
+
+
 def fmt(ratio):
     return "none" if ratio is None else f"{ratio:.3f}"
 
@@ -81,7 +107,7 @@ def main():
     ap.add_argument("probes")
     ap.add_argument("--out", required=True)
     args = ap.parse_args()
-    per_model, provenance = {}, {}
+    per_model, provenance, reports = {}, {}, []
     for path in sorted(glob.glob(os.path.join(args.probes, "*.json"))):
         name = os.path.basename(path)[:-5]
         with open(path) as f:
@@ -92,6 +118,7 @@ def main():
         per_model.setdefault(model, []).extend(
             (k, r, e, name) for k, r, e in classify(report))
         provenance[name] = report["provenance"]
+        reports.append(report)
     if not per_model:
         sys.exit(f"{args.probes}: no rall search reports")
     result = {"rule": __doc__.split("\n\n")[1].strip(), "models": {}, "probes": provenance}
@@ -129,6 +156,15 @@ def main():
            f"ratio {fmt(result['relocalisation_ratio_max'])}, smallest false-jump ratio "
            f"{fmt(result['false_jump_ratio_min'])}; the rule: the middle of the gap between them, "
            "or the grid's fewest wrong decisions where they overlap.", ""]
+    errors = search_errors(reports)
+    p95_m, radius_m = tolerance([e for e, _ in errors])
+    p95_deg, radius_deg = tolerance([h for _, h in errors])
+    result["confirmation"] = {"searches": len(errors), "error_p95_m": p95_m,
+                              "error_p95_deg": p95_deg, "confirm_radius_m": radius_m,
+                              "confirm_deg": radius_deg}
+    md += [f"**Confirmation tolerance: {radius_m:.1f} m, {radius_deg:.1f}°** — twice the 95th "
+           f"percentile error of the {len(errors)} far-probe searches that found the right place "
+           f"({p95_m:.2f} m, {p95_deg:.2f}°).", ""]
     write_text_atomically(args.out + ".json", json.dumps(result, indent=2) + "\n")
     write_text_atomically(args.out + ".md", "\n".join(md))
     print(f"chosen gain {result['chosen_gain']} -> {args.out}.json, {args.out}.md")

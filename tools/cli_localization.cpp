@@ -143,7 +143,7 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0));
   track->add_flag("--no-recovery-confirmation", tr->no_recovery_confirmation,
                   "Let a recovery's first search decide alone (by default a second search on the "
-                  "next informative scan must land within 2 m / 4 deg of the first's answer)");
+                  "next informative scan must land within 6 m / 4.5 deg of the first's answer)");
   add_choice(
       track, "--process-noise", tr->process_noise, core::process_noises(),
       "odometry (each step's own covariance, --odom-sigma-* its floor) | fixed (--odom-sigma-*)");

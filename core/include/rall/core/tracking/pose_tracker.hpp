@@ -95,11 +95,13 @@ struct PoseTrackerParams {
   // oxford-sim-01 (results/robust_localization/recovery_margin.md): relocalisations from far
   // priors reached ratios of 0.71-0.96, jumps off a tracked prior 0.94-1.
   double recovery_min_gain = 0.03;
-  // The second search must agree with the first within the candidate grid's own resolution
-  // (quick: 2 m and 2° steps, so two steps of heading); false: the first search decides alone.
+  // The second search must agree with the first within twice one search's 95th-percentile error
+  // on oxford-sim-01 (2.78 m, 2.18°; results/robust_localization/recovery_margin.md): two
+  // searches that both found the truth differ by at most the sum of their errors. False: the
+  // first search decides alone.
   bool confirm_recovery = true;
-  double confirm_radius_m = 2.0;
-  double confirm_deg = 4.0;
+  double confirm_radius_m = 6.0;
+  double confirm_deg = 4.5;
 };
 
 // The flat-measurement threshold (lost_std_fraction) a measurement kind is tracked with; chosen
