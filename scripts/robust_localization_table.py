@@ -29,19 +29,19 @@ def run_figures(path):
     frames = r["frame_range"][1] - r["frame_range"][0]
     recovery = r.get("recovery", {})
     events = recovery.get("events")
-    false_trips = recovery.get("false_trips")
-    if events is None:  # a report from before the issue: frames only, errors from errors.csv
-        false_trips = None
-    else:  # recounted: reports before 2026-12-24 06:40 took the error of a recovery searching
-        # on its declared frame after the search (the estimate it had replaced)
-        false_trips = sum((e["error_before_m"] if e["declared_frame"] == e["frame"]
-                           else e["error_declared_m"]) < 2.0 for e in events)
-    # Searches that moved the filter although it was declared lost under 2 m: the harmful trips
-    # (a recovery can decline since 2026-12-24 09:00; before, every search moved the filter).
-    jumps = None if events is None else sum(
-        e.get("accepted", True) and (e["error_before_m"] if e["declared_frame"] == e["frame"]
-                                     else e["error_declared_m"]) < 2.0 for e in events)
-    declined = None if events is None else sum(not e.get("accepted", True) for e in events)
+    # A false trip: declared lost under 2 m. Recounted, since reports before 2026-12-24 06:40
+    # took the error of a recovery searching on its declared frame after the search (the
+    # estimate it had replaced). Those that moved the filter are the harmful ones (a recovery
+    # can decline since 2026-12-24 09:00; before, every search moved the filter).
+    def tripped(e):
+        return (e["error_before_m"] if e["declared_frame"] == e["frame"]
+                else e["error_declared_m"]) < 2.0
+
+    false_trips = jumps = declined = None  # a report from before the issue: no events
+    if events is not None:
+        false_trips = sum(tripped(e) for e in events)
+        jumps = sum(tripped(e) and e.get("accepted", True) for e in events)
+        declined = sum(not e.get("accepted", True) for e in events)
     nees = r.get("nees") or {}
     ate = r["ate"]
     return {"frames": frames,

@@ -225,7 +225,7 @@ TrackerStep PoseTracker::process(const FrameInput& in, const std::function<cv::M
     else if (pending_)
       ++waited_;
   }
-  out.estimate = mcl ? pf_.mean() : kf_.mean();
+  out.estimate = mean();
   out.covariance = mcl ? pf_.covariance() : kf_.covariance();
   return out;
 }
