@@ -13,6 +13,7 @@ PACKAGES=(
   clang libclang-rt-14-dev
   pybind11-dev python3-dev python3-numpy
   parallel
+  slurm-wlm munge
 )
 
 missing=()

@@ -83,6 +83,12 @@ add_test(NAME reproduce_smoke
                  ${RALL_SHARED_DATA_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/reproduce_smoke)
 set_tests_properties(reproduce_smoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)
 
+# The same profile through a real one-node Slurm (scripts/slurm_local.sh); needs root.
+add_test(NAME slurm_smoke
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_smoke.sh $<TARGET_FILE:rall>
+                 ${RALL_SHARED_DATA_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/slurm_smoke)
+set_tests_properties(slurm_smoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)
+
 # The committed paper tables regenerate from the committed run reports.
 add_test(NAME paper_tables_regression
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paper_tables.sh $<TARGET_FILE:rall>

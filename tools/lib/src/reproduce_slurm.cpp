@@ -64,18 +64,40 @@ std::vector<fs::path> write_slurm_scripts(const fs::path& runs, const SlurmOptio
       "# ended (afterany: a failed task does not stall the next stage; `rall reproduce tables`\n"
       "# merges what finished and lists the rest). Rerun `rall reproduce plan` first to drop\n"
       "# finished jobs.\n"
+      "# --wait: block until the last stage has ended (a 1-CPU job queued after it).\n"
       "set -euo pipefail\n"
       "cd \"$(dirname \"$0\")\"\n"
-      "previous=\"\"\n";
+      "wait_for_end=0\n"
+      "case \"${1:-}\" in --wait) wait_for_end=1 ;; \"\") ;; *) echo \"usage: $0 [--wait]\" >&2; "
+      "exit 2 ;; esac\n";
+  std::string submissions;
+  std::size_t total_tasks = 0;
   for (int k = 0; k < stages; ++k) {
     const std::size_t tasks = count_lines(runs / ("jobs-" + std::to_string(k) + ".txt"));
     if (tasks == 0) continue;
     const std::string name = "stage-" + std::to_string(k) + ".sbatch";
     base::write_text_atomically(dir / name, stage_script(fs::absolute(runs), k, tasks, cpus, o));
     written.push_back(dir / name);
-    submit += "id=$(sbatch --parsable ${previous:+--dependency=afterany:$previous} " + name +
+    total_tasks += tasks;
+    submissions += "id=$(sbatch --parsable ${previous:+--dependency=afterany:$previous} " + name +
               ")\nprevious=${id%%;*}\necho \"stage " + std::to_string(k) + ": job $previous (" +
               std::to_string(tasks) + " tasks)\"\n";
+  }
+  if (total_tasks == 0) {
+    submit += "echo \"nothing left to run: every job of the plan in " + fs::absolute(runs).string() +
+              " has finished; merge with rall reproduce tables\"\nexit 0\n";
+  } else {
+    submit +=
+        "command -v sbatch > /dev/null || { echo \"submit.sh: sbatch not found: no Slurm here "
+        "(scripts/slurm_local.sh start brings up a one-node cluster; without Slurm run the "
+        "stages with GNU parallel, see plan.json)\" >&2; exit 2; }\n"
+        "previous=\"\"\n" +
+        submissions +
+        "if [ \"$wait_for_end\" = 1 ]; then\n"
+        "  echo \"waiting for job $previous and the stages before it to end\"\n"
+        "  sbatch --wait --quiet --job-name=rall-wait --dependency=afterany:$previous --ntasks=1 "
+        "--mem=16M --time=00:01:00 --output=/dev/null --wrap=true\n"
+        "fi\n";
   }
   base::write_text_atomically(dir / "submit.sh", submit);
   fs::permissions(dir / "submit.sh", fs::perms::owner_exec | fs::perms::group_exec,
