@@ -11,12 +11,16 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <memory>
 #include <functional>
 #include <map>
 #include <string>
 #include <utility>
 
 #include "conv_layer_shapes.hpp"
+#include "rall/core/nn/onednn_int8_patch.hpp"
+#include "rall/core/nn/patch_net.hpp"
 #include "onednn_conv_layer.hpp"
 
 namespace {
@@ -29,6 +33,8 @@ enum class ConvKernel {
   kLibTorch,              // torch conv2d + the network's post-ops, in the network's layout
   kLibTorchChannelsLast,  // the same ops on NHWC tensors (oneDNN's preferred layout)
   kOneDnn,                // oneDNN's primitives, blocked layout, post-ops fused (onednn_conv_layer)
+  kOneDnnInt8,            // the patch network's first layer as nn::OneDnnInt8PatchLayer runs it:
+                          // s8 gather from the difference tensor included, output at the dtype
 };
 
 const char* kernel_name(ConvKernel kernel) {
@@ -39,6 +45,8 @@ const char* kernel_name(ConvKernel kernel) {
       return "libtorch_channels_last";
     case ConvKernel::kOneDnn:
       return "onednn";
+    case ConvKernel::kOneDnnInt8:
+      return "onednn_int8";
   }
   return "?";
 }
@@ -70,6 +78,15 @@ LayerFn make_layer(const ConvLayerShape& shape, ConvKernel kernel, torch::Dtype 
   if (kernel == ConvKernel::kOneDnn) {
     std::function<torch::Tensor()> run = rall::bench::make_onednn_layer(shape, dtype);
     return [run](const torch::Tensor&) { return run(); };
+  }
+  if (kernel == ConvKernel::kOneDnnInt8) {
+    const int64_t grid = std::lround(std::sqrt(static_cast<double>(shape.batch)));
+    rall::core::nn::PatchNet net(shape.in, grid);
+    net->eval();
+    auto layer = std::make_shared<rall::core::nn::OneDnnInt8PatchLayer>(*net, shape.batch, dtype);
+    const torch::Tensor d = torch::randn({1, shape.in, grid * shape.height, grid * shape.height});
+    const float bound = d.abs().max().item<float>();
+    return [layer, d, bound](const torch::Tensor&) { return layer->forward(d, bound); };
   }
   const torch::MemoryFormat format = format_of(shape, kernel);
   const auto options = torch::TensorOptions().dtype(dtype);
@@ -136,7 +153,9 @@ void conv_layer(benchmark::State& state, ConvLayerShape shape, ConvKernel kernel
 }
 
 // Channels-last is a candidate only where the network holds NCHW (the U-Nets and heads).
+// The int8 kernel exists for the patch network's first layer only.
 bool applies(const ConvLayerShape& shape, ConvKernel kernel) {
+  if (kernel == ConvKernel::kOneDnnInt8) return shape.name == "patch_net.down_1";
   return kernel != ConvKernel::kLibTorchChannelsLast || shape.layout == Layout::kContiguous;
 }
 
@@ -148,7 +167,8 @@ const bool registered = [] {
            {std::make_pair(torch::kFloat32, "fp32"), std::make_pair(torch::kBFloat16, "bf16")}) {
         for (int threads : {1, 2}) {
           for (ConvKernel kernel :
-               {ConvKernel::kLibTorch, ConvKernel::kLibTorchChannelsLast, ConvKernel::kOneDnn}) {
+               {ConvKernel::kLibTorch, ConvKernel::kLibTorchChannelsLast, ConvKernel::kOneDnn,
+                ConvKernel::kOneDnnInt8}) {
             if (!applies(shape, kernel)) continue;
             const std::string name = std::string("BM_ConvLayer/") + preset + "/" + shape.name +
                                      "/" + dtype_name + "/threads:" + std::to_string(threads) +

@@ -103,6 +103,8 @@ enum class Path {
   kFp32OneDnn,
   kBf16OneDnn,
   kBf16OneDnnConcurrent,
+  kFp32OneDnnInt8,
+  kBf16OneDnnInt8,
   kDefault
 };
 
@@ -120,6 +122,10 @@ InferenceOptions options_of(Path path) {
       return {Precision::kBf16, false, ConvKernel::kOneDnn};
     case Path::kBf16OneDnnConcurrent:
       return {Precision::kBf16, true, ConvKernel::kOneDnn};
+    case Path::kFp32OneDnnInt8:
+      return {Precision::kFp32, false, ConvKernel::kOneDnnInt8};
+    case Path::kBf16OneDnnInt8:
+      return {Precision::kBf16, false, ConvKernel::kOneDnnInt8};
     case Path::kDefault:
       return default_inference_options();
     default:
@@ -170,7 +176,10 @@ RALL_MEASUREMENT_BENCH("_Lever/quick/fp32_onednn", "quick", Path::kFp32OneDnn, 2
 RALL_MEASUREMENT_BENCH("_Lever/quick/bf16_onednn", "quick", Path::kBf16OneDnn, 2.0);
 RALL_MEASUREMENT_BENCH("_Lever/quick/bf16_onednn_concurrent", "quick", Path::kBf16OneDnnConcurrent,
                        2.0);
+RALL_MEASUREMENT_BENCH("_Lever/quick/fp32_onednn_int8", "quick", Path::kFp32OneDnnInt8, 2.0);
+RALL_MEASUREMENT_BENCH("_Lever/quick/bf16_onednn_int8", "quick", Path::kBf16OneDnnInt8, 2.0);
 RALL_MEASUREMENT_BENCH("_Lever/paper/bf16_onednn", "paper", Path::kBf16OneDnn, 1.0);
+RALL_MEASUREMENT_BENCH("_Lever/paper/bf16_onednn_int8", "paper", Path::kBf16OneDnnInt8, 1.0);
 RALL_MEASUREMENT_BENCH("_Reference/paper", "paper", Path::kReference, 1.0);
 RALL_MEASUREMENT_BENCH("/paper", "paper", Path::kDefault, 1.0);
 

@@ -42,6 +42,7 @@ endif()
 add_library(rall_core_nn STATIC
   src/nn/unet.cpp
   src/nn/onednn_unet.cpp
+  src/nn/onednn_int8_patch.cpp
   src/nn/embedding.cpp
   src/nn/weights.cpp
   src/nn/embed.cpp

@@ -31,7 +31,8 @@ const base::NamedChoices<Precision>& precision_choices() {
 
 const base::NamedChoices<ConvKernel>& conv_kernel_choices() {
   static const base::NamedChoices<ConvKernel> table = {{"libtorch", ConvKernel::kLibTorch},
-                                                       {"onednn", ConvKernel::kOneDnn}};
+                                                       {"onednn", ConvKernel::kOneDnn},
+                                                       {"onednn_int8", ConvKernel::kOneDnnInt8}};
   return table;
 }
 

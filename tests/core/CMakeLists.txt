@@ -8,6 +8,7 @@ rall_add_test(test_core_formats test_model_config.cpp test_safetensors_npy.cpp L
 rall_add_test(test_core_rall_net test_rall_net.cpp LIBS rall_core_nn)
 rall_add_test(test_core_inference_net test_inference_net.cpp LIBS rall_core_nn)
 rall_add_test(test_core_onednn_unet test_onednn_unet.cpp LIBS rall_core_nn)
+rall_add_test(test_core_onednn_int8_patch test_onednn_int8_patch.cpp LIBS rall_core_nn)
 target_precompile_headers(test_core_rall_net PRIVATE <torch/torch.h>)
 rall_add_test(test_core_offset_recovery test_offset_recovery.cpp LIBS rall_core_nn)
 target_precompile_headers(test_core_offset_recovery REUSE_FROM test_core_rall_net)

@@ -1,5 +1,6 @@
 #include "rall/core/nn/inference_net.hpp"
 
+#include "rall/core/nn/onednn_int8_patch.hpp"
 #include "rall/core/nn/onednn_unet.hpp"
 
 #include <ATen/Parallel.h>
@@ -42,7 +43,9 @@ InferenceNet::InferenceNet(RallNet net, InferenceOptions options)
     net_->to(compute_dtype_);
   }
   conv_kernels_ = "libtorch";
-  if (options_.conv_kernel != ConvKernel::kOneDnn) return;
+  if (options_.conv_kernel != ConvKernel::kOneDnn &&
+      options_.conv_kernel != ConvKernel::kOneDnnInt8)
+    return;
   const int64_t s = net_->config.image_px;
   try {
     for (UNet* unet :
@@ -54,6 +57,16 @@ InferenceNet::InferenceNet(RallNet net, InferenceOptions options)
          {&net_->embedding->radar_nn, &net_->embedding->lidar_nn, &net_->embedding->radar_pre_nn})
       if (*unet) (*unet)->onednn.reset();
     conv_kernels_ = std::string("libtorch (onednn unavailable: ") + e.what() + ")";
+    return;
+  }
+  if (options_.conv_kernel != ConvKernel::kOneDnnInt8 || !net_->patch_net) return;
+  try {
+    const int64_t k = net_->config.patch_grid;
+    int8_patch_layer_ =
+        std::make_shared<OneDnnInt8PatchLayer>(*net_->patch_net, k * k, compute_dtype_);
+    conv_kernels_ = "onednn + int8 patch layer";
+  } catch (const std::runtime_error& e) {
+    conv_kernels_ = std::string("onednn (int8 patch layer unavailable: ") + e.what() + ")";
   }
 }
 
@@ -100,14 +113,23 @@ torch::Tensor InferenceNet::difference(const torch::Tensor& scan_feature,
   return net_->difference_of_features(scan_feature, map_feature);
 }
 
-torch::Tensor InferenceNet::similarity(const torch::Tensor& d) {
+torch::Tensor InferenceNet::similarity(const torch::Tensor& d, float bound) {
+  if (int8_patch_layer_ && int8_patch_layer_->accepts(d) &&
+      !(torch::GradMode::is_enabled() && d.requires_grad())) {
+    if (bound <= 0.0f) bound = d.abs().max().item<float>();
+    return net_->patch_net->forward_after_first_layer(int8_patch_layer_->forward(d, bound))
+        .to(torch::kFloat32);
+  }
   // The patch network converts while it cuts the patches.
   return net_->similarity(net_->patch_net ? d : to_compute(d)).to(torch::kFloat32);
 }
 
 OffsetDistribution InferenceNet::forward(const torch::Tensor& scan, const torch::Tensor& map) {
   const auto [scan_feature, map_feature] = embed(scan, map);
-  return distribution_from_differences(similarity(difference(scan_feature, map_feature)), grid());
+  return distribution_from_differences(
+      similarity(difference(scan_feature, map_feature),
+                 int8_patch_layer_ ? difference_bound(scan_feature, map_feature) : 0.0f),
+      grid());
 }
 
 }  // namespace rall::core::nn

@@ -3,9 +3,12 @@
 #include <c10/util/BFloat16.h>
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 #include <stdexcept>
 #include <vector>
 
+#include "rall/core/nn/onednn_int8_patch.hpp"
 #include "rall/core/nn/patch_net.hpp"
 
 namespace rall::core::nn {
@@ -16,9 +19,9 @@ namespace {
 // of two apart, so the same column of every plane falls in one L1 set: reading all n planes
 // per column tile thrashes it (4 ns a value). Candidates go in blocks of kPlanes instead, each
 // block's row read whole.
-template <typename Out>
+template <typename Out, typename Convert>
 void gather_rows(const float* d, Out* out, int64_t n, int64_t h, int64_t w, int64_t k,
-                 int64_t row_begin, int64_t row_end) {
+                 int64_t row_begin, int64_t row_end, Convert convert) {
   const int64_t ph = h / k, pw = w / k, plane = h * w;
   constexpr int64_t kPlanes = 8;
   std::vector<int64_t> column_offset(static_cast<std::size_t>(w));  // of x within a patch row
@@ -31,36 +34,62 @@ void gather_rows(const float* d, Out* out, int64_t n, int64_t h, int64_t w, int6
       const int64_t m1 = std::min(n, m0 + kPlanes);
       for (int64_t x = 0; x < w; ++x) {
         Out* to = dst + column_offset[x];
-        for (int64_t m = m0; m < m1; ++m) to[m] = static_cast<Out>(src[m * plane + x]);
+        for (int64_t m = m0; m < m1; ++m) to[m] = convert(src[m * plane + x]);
       }
     }
   }
 }
 
-}  // namespace
-
-torch::Tensor gather_patches(const torch::Tensor& difference, int64_t k, torch::Dtype dtype) {
+void check_gather_input(const char* who, const torch::Tensor& difference, int64_t k) {
   if (difference.dim() != 4 || difference.scalar_type() != torch::kFloat32 ||
       !difference.is_contiguous() || k < 1 || difference.size(2) % k || difference.size(3) % k)
-    throw std::invalid_argument(
-        "gather_patches: need a contiguous fp32 (N, n, H, W) tensor "
-        "with H and W divisible by " +
-        std::to_string(k) + ", got " + std::string(c10::str(difference.sizes())));
-  if (dtype != torch::kFloat32 && dtype != torch::kBFloat16)
-    throw std::invalid_argument("gather_patches: output dtype must be fp32 or bf16");
+    throw std::invalid_argument(std::string(who) +
+                                ": need a contiguous fp32 (N, n, H, W) tensor "
+                                "with H and W divisible by " +
+                                std::to_string(k) + ", got " + std::string(c10::str(difference.sizes())));
+}
+
+// The patches tensor of `dtype`, each value convert(v), rows cut in parallel.
+template <typename Out, typename Convert>
+torch::Tensor gather_as(const torch::Tensor& difference, int64_t k, torch::Dtype dtype,
+                        Convert convert) {
   const int64_t batch = difference.size(0), n = difference.size(1), h = difference.size(2),
                 w = difference.size(3);
   torch::Tensor out =
       torch::empty({batch * k * k, n, h / k, w / k}, difference.options().dtype(dtype),
                    torch::MemoryFormat::ChannelsLast);
   const float* d = difference.data_ptr<float>();
+  Out* o = static_cast<Out*>(out.data_ptr());
   at::parallel_for(0, batch * h, 8, [&](int64_t begin, int64_t end) {
-    if (dtype == torch::kBFloat16)
-      gather_rows(d, out.data_ptr<c10::BFloat16>(), n, h, w, k, begin, end);
-    else
-      gather_rows(d, out.data_ptr<float>(), n, h, w, k, begin, end);
+    gather_rows(d, o, n, h, w, k, begin, end, convert);
   });
   return out;
+}
+
+}  // namespace
+
+torch::Tensor gather_patches(const torch::Tensor& difference, int64_t k, torch::Dtype dtype) {
+  check_gather_input("gather_patches", difference, k);
+  if (dtype == torch::kBFloat16)
+    return gather_as<c10::BFloat16>(difference, k, dtype,
+                                    [](float v) { return static_cast<c10::BFloat16>(v); });
+  if (dtype == torch::kFloat32)
+    return gather_as<float>(difference, k, dtype, [](float v) { return v; });
+  throw std::invalid_argument("gather_patches: output dtype must be fp32 or bf16");
+}
+
+torch::Tensor gather_patches_s8(const torch::Tensor& difference, int64_t k, float scale) {
+  check_gather_input("gather_patches_s8", difference, k);
+  if (!(scale > 0))
+    throw std::invalid_argument("gather_patches_s8: scale must be > 0, got " +
+                                std::to_string(scale));
+  const float inverse = 1.0f / scale;
+  // Half away from zero without a branch (the signs are random: a branch mispredicts half the
+  // time) or a library call (std::lrint): together they made this gather slower than the conv.
+  return gather_as<int8_t>(difference, k, torch::kInt8, [inverse](float v) {
+    const float q = std::min(std::max(v * inverse, -127.0f), 127.0f);
+    return static_cast<int8_t>(static_cast<int>(q + std::copysign(0.5f, q)));
+  });
 }
 
 }  // namespace rall::core::nn

@@ -118,6 +118,28 @@ torch::Tensor PatchNetImpl::forward(const torch::Tensor& difference) {
   return out.reshape({batch, k2, candidates}).mean(1);
 }
 
+torch::Tensor PatchNetImpl::forward_after_first_layer(const torch::Tensor& first_layer_out) {
+  const int64_t k2 = patch_grid * patch_grid;
+  if (first_layer_out.dim() != 4 || first_layer_out.size(0) % k2 != 0 ||
+      first_layer_out.size(1) != candidates)
+    throw std::invalid_argument("patch network: the first layer's output must be (N " +
+                                std::to_string(k2) + ", " + std::to_string(candidates) +
+                                ", 16, 16), got " + std::string(c10::str(first_layer_out.sizes())));
+  torch::Tensor x = first_layer_out;
+  for (std::size_t i = 3; i < net->size(); ++i) {  // 0-2: the first conv, batch norm, ReLU
+    const std::shared_ptr<torch::nn::Module> m = net->ptr(i);
+    if (auto* conv = m->as<Conv2d>())
+      x = conv->forward(x);
+    else if (auto* bn = m->as<BatchNorm2d>())
+      x = bn->forward(x);
+    else if (auto* relu = m->as<ReLU>())
+      x = relu->forward(x);
+    else
+      throw std::logic_error("patch network: unexpected module " + std::to_string(i));
+  }
+  return x.reshape({first_layer_out.size(0) / k2, k2, candidates}).mean(1);
+}
+
 WholeImageNetImpl::WholeImageNetImpl(int64_t candidates_, int64_t image_px)
     : candidates(candidates_) {
   const int layers = static_cast<int>(std::lround(std::log2(static_cast<double>(image_px)))) - 2;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "rall/core/nn/inference_net.hpp"
+#include "rall/core/nn/onednn_int8_patch.hpp"
 
 namespace rall::core {
 
@@ -93,8 +94,8 @@ class NetworkMeasurement : public MeasurementModel {
                                      const torch::Tensor& map_feature, const Pose2& at,
                                      bool with_embedding_distance) {
     const torch::Tensor diff = net_.difference(scan_feature, map_feature);
-    const nn::OffsetDistribution d =
-        nn::distribution_from_differences(net_.similarity(diff), net_.grid());
+    const nn::OffsetDistribution d = nn::distribution_from_differences(
+        net_.similarity(diff, nn::difference_bound(scan_feature, map_feature)), net_.grid());
     return to_measurement(d, with_embedding_distance ? diff.abs().mean({2, 3}) : torch::Tensor(),
                           net_.config(), at);
   }

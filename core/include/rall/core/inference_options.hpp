@@ -19,6 +19,8 @@ enum class ConvKernel {
   kLibTorch,  // torch::nn modules (oneDNN behind them, with a reorder around every convolution)
   kOneDnn,    // oneDNN's primitives directly, blocked layout throughout (nn/onednn_unet.hpp);
               // where oneDNN cannot build them, the LibTorch path runs instead
+  kOneDnnInt8,  // kOneDnn, and the patch network's first layer in int8 (nn/onednn_int8_patch.hpp;
+                // VNNI); the rest of the patch network at the precision
 };
 
 struct InferenceOptions {

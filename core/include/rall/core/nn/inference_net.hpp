@@ -7,6 +7,7 @@
 //   -> difference tensor D (fp32 warp) -> patch scores -> offset distribution (fp32).
 #include <torch/torch.h>
 
+#include <memory>
 #include <string>
 #include <utility>
 
@@ -14,6 +15,8 @@
 #include "rall/core/nn/rall_net.hpp"
 
 namespace rall::core::nn {
+
+class OneDnnInt8PatchLayer;
 
 class InferenceNet {
  public:
@@ -27,14 +30,17 @@ class InferenceNet {
   std::pair<torch::Tensor, torch::Tensor> embed(const torch::Tensor& scan,
                                                 const torch::Tensor& map);
   torch::Tensor difference(const torch::Tensor& scan_feature, const torch::Tensor& map_feature);
-  torch::Tensor similarity(const torch::Tensor& difference);  // (N, n) fp32 scores
+  // (N, n) fp32 scores. `bound` >= every |value| of the difference (difference_bound() of the
+  // embeddings, cheap); <= 0: the int8 patch layer takes it from the tensor.
+  torch::Tensor similarity(const torch::Tensor& difference, float bound = 0.0f);
   OffsetDistribution forward(const torch::Tensor& scan, const torch::Tensor& map);
 
   const ModelConfig& config() const { return net_->config; }
   const OffsetGrid& grid() const { return net_->grid; }
   const InferenceOptions& options() const { return options_; }
-  // The U-Nets' convolution kernels that run: "libtorch", "onednn", or "libtorch (onednn
-  // unavailable: why)" where oneDNN could not build them.
+  // The convolution kernels that run: "libtorch", "onednn", "onednn + int8 patch layer", or
+  // "libtorch (onednn unavailable: why)" where oneDNN could not build them (and "onednn (int8
+  // patch layer unavailable: why)").
   const std::string& conv_kernels() const { return conv_kernels_; }
 
  private:
@@ -44,6 +50,7 @@ class InferenceNet {
   InferenceOptions options_;
   torch::Dtype compute_dtype_ = torch::kFloat32;
   std::string conv_kernels_;
+  std::shared_ptr<OneDnnInt8PatchLayer> int8_patch_layer_;  // kOneDnnInt8, batch 1
 };
 
 }  // namespace rall::core::nn

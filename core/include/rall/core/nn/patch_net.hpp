@@ -15,6 +15,9 @@ struct PatchNetImpl : torch::nn::Module {
   PatchNetImpl(int64_t candidates, int64_t patch_grid);
   torch::Tensor forward(const torch::Tensor& difference);
   torch::Tensor patches_of(const torch::Tensor& sample_difference) const;  // (k^2, n, 32, 32)
+  // Inference from the first layer's output on, for a first layer run elsewhere (the int8
+  // one): (N k^2, n, 16, 16) after conv + batch norm + ReLU -> (N, n) scores.
+  torch::Tensor forward_after_first_layer(const torch::Tensor& first_layer_out);
 
   // A starting point for training (instead of the default random one): every convolution
   // averages its own candidate's channel (no weights between candidates; training adds them), so
