@@ -43,6 +43,7 @@ add_library(rall_core_nn STATIC
   src/nn/unet.cpp
   src/nn/onednn_unet.cpp
   src/nn/onednn_int8_patch.cpp
+  src/nn/patch_gather_s8.cpp
   src/nn/embedding.cpp
   src/nn/weights.cpp
   src/nn/embed.cpp

@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
-"""What the oneDNN U-Net kernel changes in results, from paired runs that differ only in
---conv-kernel (scripts/run_conv_kernel_accuracy.sh): simulated tracking ATE and the real-radar
-table, libtorch against onednn.
+"""What a conv kernel changes in results, from paired runs that differ only in --conv-kernel
+(scripts/run_conv_kernel_accuracy.sh): simulated tracking ATE and the real-radar table, libtorch
+(the current default) against the candidate (onednn unless --candidate names another).
 
   scripts/conv_kernel_accuracy.py --tracks DIR --real-libtorch A/real_radar.json
                                   --real-onednn B/real_radar.json --out results/bench/conv_kernel_accuracy.json
+  ... --candidate onednn_int8 --real-onednn C/real_radar.json --out results/bench/conv_kernel_accuracy_onednn_int8.json
 """
 import argparse
 import json
@@ -18,14 +19,17 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--tracks", required=True)
     ap.add_argument("--real-libtorch", required=True)
-    ap.add_argument("--real-onednn", required=True)
+    ap.add_argument("--real-onednn", required=True, help="the candidate's table")
+    ap.add_argument("--candidate", default="onednn", help="the candidate kernel's name")
     ap.add_argument("--real-fp32", nargs=2, metavar=("LIBTORCH", "ONEDNN"),
                     help="the same table at --precision fp32 by each kernel")
     ap.add_argument("--out", required=True)
     args = ap.parse_args()
-    paired_report(args.tracks, ("libtorch", "onednn"), "conv_kernels",
+    titles = {"onednn": "The oneDNN U-Net kernel", "onednn_int8": "The int8 patch layer (onednn_int8)"}
+    paired_report(args.tracks, ("libtorch", args.candidate), "conv_kernels",
                   (args.real_libtorch, args.real_onednn), args.out,
-                  "The oneDNN U-Net kernel: what it changes in results", "--conv-kernel")
+                  f"{titles.get(args.candidate, args.candidate)}: what it changes in results",
+                  "--conv-kernel")
     if not args.real_fp32:
         return
     # At fp32 both kernels compute the same sums in another order: the change is rounding.
@@ -44,8 +48,9 @@ def main():
     with open(md_path) as f:
         md = f.read()
     write_text_atomically(md_path, md + f"\nAt `--precision fp32` the real-radar table moves by at "
-                          f"most {100 * worst:.4f} % (every row, both radars): the kernels differ "
-                          "only in rounding; the changes above are bf16's.\n")
+                          f"most {100 * worst:.4f} % (every row, both radars)" +
+                          (": the kernels differ only in rounding; the changes above are bf16's.\n"
+                           if args.candidate == "onednn" else ".\n"))
 
 
 if __name__ == "__main__":

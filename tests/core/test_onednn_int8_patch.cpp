@@ -54,15 +54,21 @@ torch::Tensor reference_first_layer(PatchNet& net, const torch::Tensor& d) {
 }  // namespace
 
 TEST(Int8PatchGather, QuantisesEachValueToTheNearestStepAndClampsAt127) {
-  const torch::Tensor d = signed_difference(8, 64);
-  const float scale = 0.01f;
-  const torch::Tensor got = gather_patches_s8(d, 2, scale);
-  ASSERT_EQ(got.scalar_type(), torch::kInt8);
-  // Half away from zero (torch's round is half to even; the values here are never halves).
-  const torch::Tensor want =
-      (gather_patches(d, 2, torch::kFloat32) / scale).round().clamp(-127, 127).to(torch::kInt8);
-  EXPECT_TRUE(torch::equal(got.contiguous(), want.contiguous()));
-  EXPECT_THROW(gather_patches_s8(d, 2, 0.0f), std::invalid_argument);
+  // 37 candidates: two full tiles of 16 and a part; 32 px patches take the SSE2 tiles, 24 px
+  // ones (not whole 16-pixel runs) the value-at-a-time loop.
+  for (int64_t size : {64, 48}) {
+    const torch::Tensor d = signed_difference(37, size);
+    const float scale = 0.01f;  // |d| reaches ~4: many values clamp at +-127
+    const torch::Tensor got = gather_patches_s8(d, 2, scale);
+    ASSERT_EQ(got.scalar_type(), torch::kInt8);
+    ASSERT_TRUE(got.is_contiguous(torch::MemoryFormat::ChannelsLast));
+    // Nearest, ties to even, as torch::round.
+    const torch::Tensor want =
+        (gather_patches(d, 2, torch::kFloat32) / scale).round().clamp(-127, 127).to(torch::kInt8);
+    EXPECT_TRUE(torch::equal(got.contiguous(), want.contiguous())) << size << " px";
+    EXPECT_EQ(got.min().item<int>(), -127);
+  }
+  EXPECT_THROW(gather_patches_s8(signed_difference(8, 64), 2, 0.0f), std::invalid_argument);
 }
 
 TEST(Int8PatchGather, TheEmbeddingBoundCoversEveryDifference) {

@@ -3,12 +3,10 @@
 #include <c10/util/BFloat16.h>
 
 #include <algorithm>
-#include <cmath>
 #include <string>
 #include <stdexcept>
 #include <vector>
 
-#include "rall/core/nn/onednn_int8_patch.hpp"
 #include "rall/core/nn/patch_net.hpp"
 
 namespace rall::core::nn {
@@ -76,20 +74,6 @@ torch::Tensor gather_patches(const torch::Tensor& difference, int64_t k, torch::
   if (dtype == torch::kFloat32)
     return gather_as<float>(difference, k, dtype, [](float v) { return v; });
   throw std::invalid_argument("gather_patches: output dtype must be fp32 or bf16");
-}
-
-torch::Tensor gather_patches_s8(const torch::Tensor& difference, int64_t k, float scale) {
-  check_gather_input("gather_patches_s8", difference, k);
-  if (!(scale > 0))
-    throw std::invalid_argument("gather_patches_s8: scale must be > 0, got " +
-                                std::to_string(scale));
-  const float inverse = 1.0f / scale;
-  // Half away from zero without a branch (the signs are random: a branch mispredicts half the
-  // time) or a library call (std::lrint): together they made this gather slower than the conv.
-  return gather_as<int8_t>(difference, k, torch::kInt8, [inverse](float v) {
-    const float q = std::min(std::max(v * inverse, -127.0f), 127.0f);
-    return static_cast<int8_t>(static_cast<int>(q + std::copysign(0.5f, q)));
-  });
 }
 
 }  // namespace rall::core::nn
