@@ -56,6 +56,9 @@ std::vector<RegisteredCommand> register_reproduce_commands(CLI::App& app) {
   slurm->add_option("--time", sa->options.time_limit, "Time limit per task")->capture_default_str();
   slurm->add_option("--cpus-per-task", sa->options.cpus_per_task, "Default: the plan's threads");
   slurm->add_option("--mem", sa->options.memory, "Memory per task")->capture_default_str();
+  slurm->add_option("--max-parallel", sa->options.max_parallel,
+                    "At most this many tasks of a stage at once (0: as many as fit)")
+      ->check(CLI::NonNegativeNumber);
 
   return {{plan, [pa] { return run_reproduce_plan(*pa); }},
           {tables, [ta] { return run_reproduce_tables(*ta); }},

@@ -208,6 +208,12 @@ TEST(ReproducePlan, JobFilesLeaveFinishedJobsOutAndSlurmScriptsParse) {
   EXPECT_NE(stage_text.find("#SBATCH --array=1-4"), std::string::npos) << stage_text;
   for (const fs::path& f : files)
     EXPECT_EQ(std::system(("bash -n '" + f.string() + "'").c_str()), 0) << f;
+  SlurmOptions throttled;
+  throttled.max_parallel = 1;  // one task of a stage at a time (the array's %1)
+  write_slurm_scripts(runs, throttled);
+  std::ifstream again(runs / "slurm" / "stage-1.sbatch");
+  const std::string again_text((std::istreambuf_iterator<char>(again)), {});
+  EXPECT_NE(again_text.find("#SBATCH --array=1-4%1\n"), std::string::npos) << again_text;
 }
 
 TEST(ReproducePlan, UnknownProfileAndSequenceAreClearErrors) {

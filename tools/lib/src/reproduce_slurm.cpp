@@ -29,7 +29,8 @@ std::string stage_script(const fs::path& runs, int stage, std::size_t tasks, int
   s += "# Stage " + std::to_string(stage) + " of the plan in " + runs.string() +
        ": task i runs line i of jobs-" + std::to_string(stage) + ".txt.\n";
   s += "#SBATCH --job-name=rall-stage-" + std::to_string(stage) + "\n";
-  s += "#SBATCH --array=1-" + std::to_string(tasks) + "\n";
+  s += "#SBATCH --array=1-" + std::to_string(tasks) +
+       (o.max_parallel > 0 ? "%" + std::to_string(o.max_parallel) : "") + "\n";
   s += "#SBATCH --cpus-per-task=" + std::to_string(cpus) + "\n";
   s += "#SBATCH --mem=" + o.memory + "\n";
   s += "#SBATCH --time=" + o.time_limit + "\n";

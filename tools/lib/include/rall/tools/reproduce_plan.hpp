@@ -87,6 +87,7 @@ struct SlurmOptions {
   std::string time_limit = "04:00:00";
   int cpus_per_task = 0;  // 0: the plan's threads per job
   std::string memory = "8G";
+  int max_parallel = 0;  // > 0: at most this many tasks of a stage at once (the array's %N)
 };
 std::vector<std::filesystem::path> write_slurm_scripts(const std::filesystem::path& runs,
                                                        const SlurmOptions& options);
