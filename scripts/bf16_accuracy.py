@@ -38,9 +38,10 @@ def real_rows(report):
     return out
 
 
-def paired_report(tracks, variants, method_key, real_paths, out, title, differing):
+def paired_report(tracks, variants, method_key, real_paths, out, title, differing, also_recorded=None):
     """Reports of paired runs that differ only in `method_key` (the variants' names as their
-    reports record them): tracks/<run>-<variant>/report.json, and one real_radar.json each."""
+    reports record them, or as also_recorded[variant] lists): tracks/<run>-<variant>/report.json,
+    and one real_radar.json each."""
     a_name, b_name = variants
     inputs, tracking = {}, []
     for name in sorted(os.listdir(tracks)):
@@ -55,7 +56,7 @@ def paired_report(tracks, variants, method_key, real_paths, out, title, differin
                          "is incomplete)")
             with open(path) as f:
                 r = json.load(f)
-            if r["method"].get(method_key) != variant:
+            if r["method"].get(method_key) not in [variant, *(also_recorded or {}).get(variant, [])]:
                 sys.exit(f"{os.path.basename(sys.argv[0])}: {path} says {method_key} "
                          f"{r['method'].get(method_key)!r}, expected {variant!r}")
             inputs[os.path.relpath(path)] = sha256(path)

@@ -29,7 +29,9 @@ def main():
     paired_report(args.tracks, ("libtorch", args.candidate), "conv_kernels",
                   (args.real_libtorch, args.real_onednn), args.out,
                   f"{titles.get(args.candidate, args.candidate)}: what it changes in results",
-                  "--conv-kernel")
+                  "--conv-kernel",
+                  # dc0409b's binary recorded the int8 kernel under a longer name
+                  also_recorded={"onednn_int8": ["onednn + int8 patch layer"]})
     if not args.real_fp32:
         return
     # At fp32 both kernels compute the same sums in another order: the change is rounding.

@@ -127,7 +127,7 @@ TEST(OneDnnInt8PatchLayer, TheMeasurementModelThroughItStaysCloseToTheReference)
   InferenceOptions options;
   options.conv_kernel = ConvKernel::kOneDnnInt8;
   InferenceNet inference(net, options);
-  ASSERT_EQ(inference.conv_kernels(), "onednn + int8 patch layer");
+  ASSERT_EQ(inference.conv_kernels(), "onednn_int8");
   const OffsetDistribution got = inference.forward(scan, map);
   const torch::Tensor got_scores = inference.similarity(difference);
   const double spread = (want_scores.max() - want_scores.min()).item<double>();

@@ -64,7 +64,7 @@ InferenceNet::InferenceNet(RallNet net, InferenceOptions options)
     const int64_t k = net_->config.patch_grid;
     int8_patch_layer_ =
         std::make_shared<OneDnnInt8PatchLayer>(*net_->patch_net, k * k, compute_dtype_);
-    conv_kernels_ = "onednn + int8 patch layer";
+    conv_kernels_ = "onednn_int8";
   } catch (const std::runtime_error& e) {
     conv_kernels_ = std::string("onednn (int8 patch layer unavailable: ") + e.what() + ")";
   }

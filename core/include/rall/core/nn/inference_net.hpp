@@ -38,7 +38,7 @@ class InferenceNet {
   const ModelConfig& config() const { return net_->config; }
   const OffsetGrid& grid() const { return net_->grid; }
   const InferenceOptions& options() const { return options_; }
-  // The convolution kernels that run: "libtorch", "onednn", "onednn + int8 patch layer", or
+  // The convolution kernels that run: "libtorch", "onednn", "onednn_int8", or
   // "libtorch (onednn unavailable: why)" where oneDNN could not build them (and "onednn (int8
   // patch layer unavailable: why)").
   const std::string& conv_kernels() const { return conv_kernels_; }
