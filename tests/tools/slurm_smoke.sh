@@ -2,24 +2,31 @@
 # The smoke profile through a real one-node Slurm (scripts/slurm_local.sh): plan, `rall reproduce
 # slurm`, submit.sh --wait (stage arrays chained by afterany), merge, no missing run, and each
 # job's `sacct --completion` record. Starts the cluster when it is not up, and stops only what it
-# started. Needs root; outside CI a non-root run is skipped (77), in CI it fails.
+# started. Needs root or password-less sudo (for the daemons); outside CI a run without either
+# is skipped (77), in CI it fails.
 set -euo pipefail
 rall="$1"; data="$2"; src="$3"; work="$4"
 source "$(dirname "$0")/require_data.sh"
 require_data "$data/rall-official"
 in_ci() { [ "${CI:-}" != "" ] && [ "${CI:-}" != "false" ] && [ "${CI:-}" != "0" ]; }
+as_root=()
 if [ "$(id -u)" -ne 0 ]; then
-  if in_ci; then echo "FAIL: the Slurm test needs root in CI" >&2; exit 1; fi
-  echo "skip: the one-node Slurm needs root"; exit 77
+  if sudo -n true 2> /dev/null; then
+    as_root=(sudo -n --preserve-env=RALL_SLURM_STATE)  # the daemons as root, jobs as this user
+  elif in_ci; then
+    echo "FAIL: the Slurm test needs root (or password-less sudo) in CI" >&2; exit 1
+  else
+    echo "skip: the one-node Slurm needs root"; exit 77
+  fi
 fi
 cluster="$src/scripts/slurm_local.sh"
 export RALL_SLURM_STATE="${RALL_SLURM_STATE:-/var/tmp/rall-slurm}"
 started=0
-if ! bash "$cluster" status > /dev/null 2>&1; then
-  bash "$cluster" start
+if ! "${as_root[@]}" bash "$cluster" status > /dev/null 2>&1; then
+  "${as_root[@]}" bash "$cluster" start
   started=1
 fi
-stop_if_started() { [ "$started" = 1 ] && bash "$cluster" stop || true; }
+stop_if_started() { [ "$started" = 1 ] && "${as_root[@]}" bash "$cluster" stop || true; }
 trap stop_if_started EXIT
 eval "$(bash "$cluster" env)"
 
