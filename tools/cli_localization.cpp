@@ -75,6 +75,11 @@ std::vector<RegisteredCommand> register_localization_commands(CLI::App& app) {
                    "The validation plateau may end the run only from this step on")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  train
+      ->add_option("--early-stop-window", o.early_stop_window,
+                   "Steps over which the validation error must move by 5 % to go on")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   train->add_option("--checkpoint-every", o.checkpoint_every, "Steps")->capture_default_str();
   train
       ->add_option("--validation-samples", o.validation_samples, "Size of the fixed validation set")
