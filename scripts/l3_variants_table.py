@@ -6,8 +6,10 @@ roots of cov.txt's diagonal) and NEES, as markdown.
     scripts/l3_variants_table.py RUNS [--reference NAME] [--json OUT.json] > table.md
 
 With --reference (the run of the l12 model), each other run is checked against issue #26's rule
-for L3: NEES closer to 3 than the reference's and translation RMSE no worse (within 1 %).
---json writes the same rows, with that verdict, as JSON (atomically).
+for L3: NEES closer to 3 than the reference's and translation RMSE no worse (within 1 %). The
+variant kept is, among those that meet the rule, the one of least translation RMSE (the tables'
+measure); none is kept when none meets it. --json writes the rows, the verdicts and the kept
+variant as JSON (atomically).
 """
 import argparse
 import json
@@ -96,6 +98,13 @@ def main():
             f"| {r['mean_sigma_x_m']:.3f} / {r['mean_sigma_y_m']:.3f}, "
             f"{r['mean_sigma_theta_deg']:.3f} | {r['nees_mean']:.2f}{verdict} |"
         )
+    kept = None
+    if reference:
+        meeting = [r for r in rows if r is not reference and r["meets_rule"]]
+        kept = min(meeting, key=lambda r: r["trans_rmse_m"])["run"] if meeting else None
+        print()
+        print(f"Kept: {kept} (meets the rule at the least RMSE)." if kept else
+              "Kept: none (no variant meets the rule).")
     ranges = sorted({f"{r['frame_range'][0]}:{r['frame_range'][1]}" for r in rows
                      if r["frame_range"] is not None})
     frames = f"frames {', '.join(ranges)}" if ranges else "first 1000 frames"
@@ -104,7 +113,7 @@ def main():
           f"{rows[0]['radar_source']} radar, {frames}, the KF with the named model.")
     if args.json:
         doc = {"runs_dir": str(args.runs), "reference": args.reference, "nees_target": NEES_TARGET,
-               "rmse_slack_fraction": RMSE_SLACK, "rows": rows}
+               "rmse_slack_fraction": RMSE_SLACK, "kept": kept, "rows": rows}
         write_text_atomically(args.json, json.dumps(doc, indent=1) + "\n")
 
 
