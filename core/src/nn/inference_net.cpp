@@ -124,11 +124,16 @@ torch::Tensor InferenceNet::similarity(const torch::Tensor& d, float bound) {
   return net_->similarity(net_->patch_net ? d : to_compute(d)).to(torch::kFloat32);
 }
 
+float InferenceNet::similarity_bound(const torch::Tensor& scan_feature,
+                                     const torch::Tensor& map_feature) const {
+  return int8_patch_layer_ ? difference_bound(scan_feature, map_feature) : 0.0f;
+}
+
 OffsetDistribution InferenceNet::forward(const torch::Tensor& scan, const torch::Tensor& map) {
   const auto [scan_feature, map_feature] = embed(scan, map);
   return distribution_from_differences(
       similarity(difference(scan_feature, map_feature),
-                 int8_patch_layer_ ? difference_bound(scan_feature, map_feature) : 0.0f),
+                 similarity_bound(scan_feature, map_feature)),
       grid());
 }
 

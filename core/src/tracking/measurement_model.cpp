@@ -5,7 +5,6 @@
 #include <stdexcept>
 
 #include "rall/core/nn/inference_net.hpp"
-#include "rall/core/nn/onednn_int8_patch.hpp"
 
 namespace rall::core {
 
@@ -95,7 +94,7 @@ class NetworkMeasurement : public MeasurementModel {
                                      bool with_embedding_distance) {
     const torch::Tensor diff = net_.difference(scan_feature, map_feature);
     const nn::OffsetDistribution d = nn::distribution_from_differences(
-        net_.similarity(diff, nn::difference_bound(scan_feature, map_feature)), net_.grid());
+        net_.similarity(diff, net_.similarity_bound(scan_feature, map_feature)), net_.grid());
     return to_measurement(d, with_embedding_distance ? diff.abs().mean({2, 3}) : torch::Tensor(),
                           net_.config(), at);
   }

@@ -33,6 +33,9 @@ class InferenceNet {
   // (N, n) fp32 scores. `bound` >= every |value| of the difference (difference_bound() of the
   // embeddings, cheap); <= 0: the int8 patch layer takes it from the tensor.
   torch::Tensor similarity(const torch::Tensor& difference, float bound = 0.0f);
+  // The bound similarity() takes, from the embeddings; 0 (nothing computed) without the int8
+  // patch layer, which alone uses it.
+  float similarity_bound(const torch::Tensor& scan_feature, const torch::Tensor& map_feature) const;
   OffsetDistribution forward(const torch::Tensor& scan, const torch::Tensor& map);
 
   const ModelConfig& config() const { return net_->config; }
